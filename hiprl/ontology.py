@@ -1,0 +1,101 @@
+"""The class vocabulary every part of hiprl shares.
+
+AI2-THOR names receptacles finely (Cabinet, Drawer, CounterTop, DiningTable,
+...); IQUAD V1 asks about seven coarser receptacle classes. The simulator keeps
+the AI2-THOR class of each receptacle and this module maps it onto IQUAD's, so
+that questions, goals and the planner all speak IQUAD's language.
+
+Mapping (AI2-THOR -> IQUAD) and why:
+- Cabinet, Drawer, Safe -> Cabinet: closed, openable storage searched the same
+  way (open, look, close).
+- CounterTop, DiningTable, SideTable, Shelf -> TableTop: open horizontal
+  surfaces whose contents are seen without interaction.
+- Fridge, Microwave, Sink, GarbageCan, StoveBurner keep their names.
+
+Which small objects each IQUAD receptacle class can hold follows AI2-THOR's
+receptacle rules restricted to IQUAD's 13 small classes. A StoveBurner holds
+only pots, pans and kettles in AI2-THOR, none of the 13, so nothing is ever
+spawned on one and no goal needs to check one.
+"""
+
+from __future__ import annotations
+
+SMALL_OBJECT_CLASSES: tuple[str, ...] = (
+    "Spoon", "Potato", "Fork", "Plate", "Egg", "Tomato", "Bowl",
+    "Lettuce", "Apple", "Knife", "Container", "Bread", "Mug",
+)
+
+IQUAD_RECEPTACLE_CLASSES: tuple[str, ...] = (
+    "Sink", "StoveBurner", "TableTop", "GarbageCan", "Microwave", "Fridge", "Cabinet",
+)
+
+#: IQUAD's class list in its index order (object_id / container_id in its CSVs).
+IQUAD_CLASSES: tuple[str, ...] = ("Background",) + SMALL_OBJECT_CLASSES + IQUAD_RECEPTACLE_CLASSES
+
+#: container_id meaning "the whole room" in IQUAD's CSVs.
+IQUAD_ROOM_CONTAINER_ID = 21
+
+AI2THOR_TO_IQUAD: dict[str, str] = {
+    "Cabinet": "Cabinet",
+    "Drawer": "Cabinet",
+    "Safe": "Cabinet",
+    "CounterTop": "TableTop",
+    "DiningTable": "TableTop",
+    "SideTable": "TableTop",
+    "Shelf": "TableTop",
+    "Fridge": "Fridge",
+    "Microwave": "Microwave",
+    "Sink": "Sink",
+    "GarbageCan": "GarbageCan",
+    "StoveBurner": "StoveBurner",
+}
+
+#: IQUAD receptacle classes that open and close.
+OPENABLE_CLASSES: frozenset[str] = frozenset({"Fridge", "Cabinet", "Microwave"})
+
+_ALL = frozenset(SMALL_OBJECT_CLASSES)
+CAN_CONTAIN: dict[str, frozenset[str]] = {
+    "TableTop": _ALL,
+    "Fridge": frozenset({"Potato", "Plate", "Egg", "Tomato", "Bowl", "Lettuce",
+                         "Apple", "Container", "Bread", "Mug"}),
+    "Microwave": frozenset({"Potato", "Plate", "Egg", "Tomato", "Bowl", "Apple",
+                            "Container", "Bread", "Mug"}),
+    "Cabinet": frozenset({"Spoon", "Fork", "Knife", "Plate", "Bowl", "Container", "Mug"}),
+    "Sink": _ALL - {"Bread"},
+    "GarbageCan": frozenset({"Potato", "Egg", "Tomato", "Lettuce", "Apple", "Bread"}),
+    "StoveBurner": frozenset(),
+}
+
+#: The six VSP target receptacle classes: every IQUAD receptacle class that can
+#: hold at least one of the small classes (all but StoveBurner).
+VSP_TARGET_CLASSES: tuple[str, ...] = tuple(c for c in IQUAD_RECEPTACLE_CLASSES if CAN_CONTAIN[c])
+
+SINGULAR: dict[str, str] = {
+    "Spoon": "spoon", "Potato": "potato", "Fork": "fork", "Plate": "plate", "Egg": "egg",
+    "Tomato": "tomato", "Bowl": "bowl", "Lettuce": "head of lettuce", "Apple": "apple",
+    "Knife": "knife", "Container": "container", "Bread": "loaf of bread", "Mug": "mug",
+    "Sink": "sink", "StoveBurner": "stove burner", "TableTop": "table top",
+    "GarbageCan": "garbage can", "Microwave": "microwave", "Fridge": "fridge",
+    "Cabinet": "cabinet",
+}
+PLURAL: dict[str, str] = {
+    "Spoon": "spoons", "Potato": "potatoes", "Fork": "forks", "Plate": "plates", "Egg": "eggs",
+    "Tomato": "tomatoes", "Bowl": "bowls", "Lettuce": "heads of lettuce", "Apple": "apples",
+    "Knife": "knives", "Container": "containers", "Bread": "loaves of bread", "Mug": "mugs",
+    "Sink": "sinks", "StoveBurner": "stove burners", "TableTop": "table tops",
+    "GarbageCan": "garbage cans", "Microwave": "microwaves", "Fridge": "fridges",
+    "Cabinet": "cabinets",
+}
+
+
+def iquad_class(ai2thor_class: str) -> str:
+    """IQUAD receptacle class of an AI2-THOR receptacle class."""
+    try:
+        return AI2THOR_TO_IQUAD[ai2thor_class]
+    except KeyError:
+        raise ValueError(f"no IQUAD class for AI2-THOR receptacle class {ai2thor_class!r}") from None
+
+
+def can_contain(receptacle_class: str, object_class: str) -> bool:
+    """Whether a receptacle of this IQUAD (or AI2-THOR) class can hold the object class."""
+    return object_class in CAN_CONTAIN[AI2THOR_TO_IQUAD.get(receptacle_class, receptacle_class)]
