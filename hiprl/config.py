@@ -1,0 +1,53 @@
+"""The typed schema of hiprl's Hydra config.
+
+The top level is a structured config registered with Hydra's ConfigStore as
+`hiprl_schema` (conf/config.yaml puts it first in its defaults list), so a
+mistyped top-level key or a value of the wrong type fails while composing.
+Component groups (task, simulator, perception, navigation, planner,
+controller, logger) hold `_target_` nodes whose keys vary by option; their
+schema is the target's own signature, checked by `hiprl.runner.validate`
+before any work starts.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import Enum
+from typing import Any
+
+from hydra.core.config_store import ConfigStore
+from omegaconf import MISSING
+
+
+class Split(str, Enum):
+    """IQUAD's splits: training rooms, held-out seeds in training rooms, unseen rooms."""
+
+    train = "train"
+    seen = "seen"
+    unseen = "unseen"
+
+
+@dataclass
+class EvalConfig:
+    episodes: int = 20
+    workers: int = 1  # processes that run episodes in parallel
+    progress: bool = True  # show a progress bar
+
+
+@dataclass
+class HiprlConfig:
+    task: Any = MISSING
+    simulator: Any = MISSING
+    perception: Any = MISSING
+    navigation: Any = MISSING
+    planner: Any = MISSING
+    controller: Any = MISSING
+    mode: Any = MISSING
+    logger: Any = MISSING
+    seed: int = 0
+    split: Split = Split.unseen
+    eval: EvalConfig = field(default_factory=EvalConfig)
+
+
+def register_configs() -> None:
+    ConfigStore.instance().store(name="hiprl_schema", node=HiprlConfig)
