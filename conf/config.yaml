@@ -11,6 +11,8 @@ defaults:
   - controller: hiprl
   - mode: eval
   - logger: none
+  - controller@eval.reference: oracle
+  - controller@eval.baseline: language_only
   - _self_
 
 seed: 0

@@ -32,6 +32,11 @@ class EvalConfig:
     episodes: int = 20
     workers: int = 1  # processes that run episodes in parallel
     progress: bool = True  # show a progress bar
+    # Controllers every episode is also run with: the reference's path length is
+    # the episode's shortest-path estimate l_i (SPL), the baseline's accuracy is
+    # SSPL's b. Chosen in conf/config.yaml's defaults list.
+    reference: Any = MISSING
+    baseline: Any = MISSING
 
 
 @dataclass

@@ -25,3 +25,20 @@ def build(node: Any, **runtime_kwargs: Any) -> Any:
         if isinstance(cause, ValueError):
             raise ConfigError(f"{node.get('_target_', '?')}: {cause}") from None
         raise
+
+
+#: Components a controller may ask for by naming them as parameters.
+INJECTED_COMPONENTS: tuple[str, ...] = ("perception", "navigation", "planner")
+
+
+def build_agent(node: Any, cfg: Any) -> Any:
+    """A controller, given the configured components its signature asks for.
+
+    A key the controller's own node sets (the oracle fixes its perception and
+    navigation to ground truth, say) wins over the run's choice.
+    """
+    from hiprl.runner.validate import import_target, parameters_of  # noqa: PLC0415 (validate imports build)
+
+    accepted = parameters_of(import_target(str(node._target_), "controller"))
+    injected = {name: build(cfg[name]) for name in INJECTED_COMPONENTS if name in accepted and name not in node}
+    return build(node, **injected)

@@ -49,6 +49,11 @@ def _parameters(target: Any) -> tuple[dict[str, inspect.Parameter], bool, dict[s
     return parameters, takes_any_keyword, hints
 
 
+def parameters_of(target: Any) -> set[str]:
+    """Names of the keyword parameters `target` accepts."""
+    return set(_parameters(target)[0])
+
+
 def _matches(value: Any, annotation: Any) -> bool:
     if annotation is Any or annotation is inspect.Parameter.empty:
         return True
@@ -114,6 +119,8 @@ def validate_config(cfg: DictConfig) -> None:
         if group == "mode" and "_target_" not in cfg.mode:
             raise ConfigError("mode: expected a _target_ naming the run function")
         validate_component(group, cfg[group])
+    validate_component("eval.reference", cfg.eval.reference)
+    validate_component("eval.baseline", cfg.eval.baseline)
     if cfg.eval.episodes < 1:
         raise ConfigError(f"eval.episodes={cfg.eval.episodes}: must be at least 1")
     if cfg.eval.workers < 1:

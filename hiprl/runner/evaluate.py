@@ -1,0 +1,154 @@
+"""Evaluation: run a controller on a split's episodes, score them, write the results.
+
+Each episode is run by the configured controller, by the reference controller
+(the planner with global information, whose path length is the episode's l_i
+for SPL) and by the baseline controller (Language Only, whose accuracy is
+SSPL's b). Episodes are spread over `eval.workers` processes; each process
+builds its components once and keeps a simulator per room.
+"""
+
+from __future__ import annotations
+
+import json
+import multiprocessing
+import sys
+import time
+from collections import OrderedDict
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import asdict
+from pathlib import Path
+from typing import Any
+
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig, OmegaConf
+from tqdm import tqdm
+
+from hiprl.runner.build import build, build_agent
+
+SIMULATORS_KEPT = 5  # rooms whose simulator a worker keeps built (the unseen split has 5)
+
+
+class EpisodeWorker:
+    """Builds one config's components once; runs and scores episodes with them."""
+
+    def __init__(self, cfg: DictConfig):
+        self.cfg = cfg
+        self.task = build(cfg.task)
+        self.agent = build_agent(cfg.controller, cfg)
+        same_as_agent = cfg.eval.reference == cfg.controller
+        self.reference = self.agent if same_as_agent else build_agent(cfg.eval.reference, cfg)
+        self.baseline = build_agent(cfg.eval.baseline, cfg)
+        self._simulators: OrderedDict[str, Any] = OrderedDict()
+
+    def simulator(self, scene: str) -> Any:
+        if scene in self._simulators:
+            self._simulators.move_to_end(scene)
+        else:
+            if len(self._simulators) >= SIMULATORS_KEPT:
+                self._simulators.popitem(last=False)[1].close()
+            self._simulators[scene] = build(self.cfg.simulator, scene=scene)
+        return self._simulators[scene]
+
+    def run(self, episode: Any) -> dict[str, Any]:
+        started = time.perf_counter()
+        simulator = self.simulator(episode.scene)
+        outcome = self.agent.run_episode(simulator, self.task, episode)
+        record = self.task.score(episode, outcome, simulator.metadata())
+        reference = outcome if self.reference is self.agent else self.reference.run_episode(simulator, self.task, episode)
+        baseline = self.baseline.run_episode(simulator, self.task, episode)
+        baseline_record = self.task.score(episode, baseline, simulator.metadata())
+        result = asdict(record)
+        result["shortest_path_length"] = reference.length
+        result["baseline_success"] = baseline_record.success
+        result["seconds"] = round(time.perf_counter() - started, 3)
+        return result
+
+
+_worker: EpisodeWorker | None = None
+
+
+def _init_worker(cfg_yaml: str) -> None:
+    global _worker
+    _worker = EpisodeWorker(OmegaConf.create(cfg_yaml))
+
+
+def _run_in_worker(episode: Any) -> dict[str, Any]:
+    assert _worker is not None, "worker not initialised"
+    return _worker.run(episode)
+
+
+def run_episodes(cfg: DictConfig, episodes: list[Any]) -> list[dict[str, Any]]:
+    """Results of every episode, in episode order, with a progress bar."""
+    progress = tqdm(total=len(episodes), desc="episodes", unit="ep", disable=not cfg.eval.progress, file=sys.stderr)
+    if cfg.eval.workers == 1:
+        worker = EpisodeWorker(cfg)
+        results = []
+        for episode in episodes:
+            results.append(worker.run(episode))
+            progress.update()
+        progress.close()
+        return results
+    cfg_yaml = OmegaConf.to_yaml(cfg, resolve=True)
+    context = multiprocessing.get_context("spawn")  # no forked MuJoCo/EGL state
+    results_by_index: dict[int, dict[str, Any]] = {}
+    with ProcessPoolExecutor(cfg.eval.workers, mp_context=context, initializer=_init_worker,
+                             initargs=(cfg_yaml,)) as pool:
+        futures = {pool.submit(_run_in_worker, episode): i for i, episode in enumerate(episodes)}
+        for future in as_completed(futures):
+            results_by_index[futures[future]] = future.result()
+            progress.update()
+    progress.close()
+    return [results_by_index[i] for i in range(len(episodes))]
+
+
+def format_table(metrics: dict[str, Any]) -> str:
+    score = "accuracy" if "accuracy" in metrics else "success"
+    rows = [
+        (score.capitalize(), f"{100 * metrics[score]:.2f}%"),
+        ("Episode length", f"{metrics['episode_length']:.1f}"),
+        ("SPL", f"{metrics['spl']:.3f}"),
+        ("SSPL", f"{metrics['sspl']:.3f}"),
+        ("Shortest path (mean)", f"{metrics['shortest_path_length']:.1f}"),
+        ("Episodes", str(metrics["episodes"])),
+        ("Episodes/s", f"{metrics['episodes_per_second']:.2f}"),
+    ]
+    title = (f"{metrics['task']} | {metrics['controller']} | perception={metrics['perception']} "
+             f"navigation={metrics['navigation']} | split={metrics['split']}")
+    width = max(len(name) for name, _ in rows)
+    return "\n".join([title, "-" * len(title), *(f"{name:<{width}}  {value}" for name, value in rows)])
+
+
+def evaluate(cfg: DictConfig) -> dict[str, Any]:
+    """Evaluate `cfg.controller` on `cfg.split`; writes metrics.json and episodes.jsonl."""
+    from hiprl.tasks.metrics import summarize  # noqa: PLC0415 (keeps `--help` fast)
+
+    out_dir = Path(HydraConfig.get().runtime.output_dir)
+    choices = HydraConfig.get().runtime.choices
+    logger = build(cfg.logger)
+    logger.start(out_dir, name=out_dir.name, config=OmegaConf.to_container(cfg, resolve=True))
+    task = build(cfg.task)
+    episodes = task.episodes(cfg.split, count=cfg.eval.episodes, seed=cfg.seed)
+    started = time.perf_counter()
+    results = run_episodes(cfg, list(episodes))
+    seconds = time.perf_counter() - started
+    with open(out_dir / "episodes.jsonl", "w") as stream:
+        for result in results:
+            stream.write(json.dumps(result) + "\n")
+    metrics = {
+        "task": cfg.task.name,
+        "controller": choices.get("controller"),
+        "perception": choices.get("perception"),
+        "navigation": choices.get("navigation"),
+        "planner": choices.get("planner"),
+        "split": str(cfg.split.value if hasattr(cfg.split, "value") else cfg.split),
+        "seed": cfg.seed,
+        **summarize(results, task=cfg.task.name),
+        "seconds": round(seconds, 2),
+        "episodes_per_second": len(results) / seconds if seconds > 0 else 0.0,
+    }
+    (out_dir / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
+    logger.summary(metrics)
+    logger.finish()
+    print(format_table(metrics))
+    print(f"results: {out_dir}")
+    return metrics

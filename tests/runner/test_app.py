@@ -1,0 +1,58 @@
+"""The Hydra app rejects bad command lines in one line, before any work starts."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+from hiprl.errors import HiprlError
+from hiprl.runner.app import check_command_line
+
+
+def run_hiprl(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "hiprl", *args], capture_output=True, text=True, timeout=120)
+
+
+@pytest.mark.parametrize(
+    ("overrides", "names"),
+    [
+        (["tsk=vsp"], "tsk"),
+        (["task=vsq"], "vsq"),
+        (["seeed=3"], "seeed"),
+        (["seed=abc"], "seed"),
+        (["split=test"], "split"),
+        (["eval.episods=3"], "episods"),
+        (["eval.episodes=0"], "eval.episodes"),
+        (["simulator.widht=64"], "widht"),
+        (["simulator.width=big"], "simulator.width"),
+        (["perception=learned"], "perception=learned"),
+    ],
+)
+def test_bad_override_fails_in_one_line_naming_it(overrides: list[str], names: str) -> None:
+    with pytest.raises(HiprlError) as raised:
+        check_command_line(overrides)
+    message = str(raised.value)
+    assert "\n" not in message
+    assert names in message
+
+
+def test_sweep_checks_every_job_before_running() -> None:
+    with pytest.raises(HiprlError, match="vsq"):
+        check_command_line(["-m", "task=iqa,vsq"])
+
+
+def test_command_line_error_is_one_line_on_stderr() -> None:
+    result = run_hiprl("task=vsq")
+    assert result.returncode == 2
+    assert result.stdout == ""
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("hiprl: error:") and "vsq" in lines[0]
+
+
+def test_cfg_job_prints_composed_config() -> None:
+    result = run_hiprl("--cfg", "job", "task=iqa", "seed=7")
+    assert result.returncode == 0, result.stderr
+    assert "seed: 7" in result.stdout
+    assert "split: unseen" in result.stdout
