@@ -1,0 +1,50 @@
+"""The symbolic half of HIP-RL: PDDL domain, goal templates, problem writer, planner backends.
+
+    from hiprl.planning import solve, write_problem, load_domain, DOMAIN_PATH
+    problem = build_problem(state, "iqa_existence", object_type="Mug")
+    result = solve(load_domain(DOMAIN_PATH), problem.text, planner="fast_downward", timeout=10)
+    if result.solved:
+        first = problem.resolve(result.plan[0])   # GotoLocation(agent="agent0", start=..., end=...)
+
+`solve` never raises for a planner failure: the result's status says what
+happened (solved, goal_already_true, unsolvable, timeout, error + message).
+"""
+
+from __future__ import annotations
+
+from hiprl.planning.backends import PLANNERS, get_planner
+from hiprl.planning.backends.base import Planner
+from hiprl.planning.backends.enhsp import EnhspPlanner
+from hiprl.planning.backends.fast_downward import FastDownwardPlanner
+from hiprl.planning.goals import GoalTemplate, available_goals, load_goal, type_constant
+from hiprl.planning.pddl import DOMAIN_PATH, load_domain, load_problem, normalise_domain, normalise_problem
+from hiprl.planning.problem import (
+    NameMap, ObjectState, PlanningProblem, PlanningState, ReceptacleState, build_problem, write_problem,
+)
+from hiprl.planning.result import (
+    CloseObject, GotoLocation, OpenObject, PickupObject, PlanAction, PlanResult, PlanStatus, PutObject,
+    parse_action,
+)
+from hiprl.planning.sexpr import PddlError
+
+DEFAULT_TIMEOUT = 30.0
+
+
+def solve(domain_text: str, problem_text: str, planner: str = "fast_downward",
+          timeout: float = DEFAULT_TIMEOUT, **options) -> PlanResult:
+    """Solve with a backend by name; an unknown name or option raises ValueError, nothing else does."""
+    backend = get_planner(planner, **options)
+    try:
+        return backend.solve(domain_text, problem_text, timeout=timeout)
+    finally:
+        backend.close()
+
+
+__all__ = [
+    "DOMAIN_PATH", "PLANNERS", "CloseObject", "EnhspPlanner", "FastDownwardPlanner", "GoalTemplate",
+    "GotoLocation", "NameMap", "ObjectState", "OpenObject", "PddlError", "PickupObject", "PlanAction",
+    "PlanResult", "PlanStatus", "Planner", "PlanningProblem", "PlanningState", "PutObject",
+    "ReceptacleState", "available_goals", "build_problem", "get_planner", "load_domain", "load_goal",
+    "load_problem", "normalise_domain", "normalise_problem", "parse_action", "solve", "type_constant",
+    "write_problem",
+]
