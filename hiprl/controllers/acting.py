@@ -1,0 +1,77 @@
+"""The one door to the simulator: every primitive action goes through an `Actor`,
+which counts it against the episode's budget and times it."""
+
+from __future__ import annotations
+
+import time
+from collections import defaultdict
+from contextlib import contextmanager
+from dataclasses import dataclass
+from typing import Any, Sequence
+
+from hiprl.sim.types import Action, Observation, StepResult
+
+
+class BudgetExhausted(Exception):
+    """Raised by `Actor.step` once the episode's primitive-action budget is spent.
+    Controllers turn it into a status; it never leaves an agent."""
+
+
+@dataclass(frozen=True)
+class ControllerResult:
+    """What a direct controller reports back when it returns control: a status
+    its caller can act on, and the primitive steps it took."""
+
+    status: str
+    steps: int
+    message: str = ""
+
+
+class Actor:
+    """Steps a simulator for one episode: counts primitive actions, keeps the
+    latest observation, and accumulates wall time by activity."""
+
+    def __init__(self, sim: Any, budget: int):
+        if budget < 0:
+            raise ValueError(f"step budget must be non-negative, got {budget}")
+        self.sim = sim
+        self.budget = budget
+        self.steps = 0
+        self.seconds: dict[str, float] = defaultdict(float)
+        self.observation: Observation | None = None
+
+    @property
+    def remaining(self) -> int:
+        return self.budget - self.steps
+
+    @property
+    def pose(self):
+        return self.observation.pose
+
+    @contextmanager
+    def timed(self, activity: str):
+        start = time.perf_counter()
+        try:
+            yield
+        finally:
+            self.seconds[activity] += time.perf_counter() - start
+
+    def reset(self, seed: int) -> Observation:
+        with self.timed("simulator"):
+            self.observation = self.sim.reset(seed=seed)
+        return self.observation
+
+    def step(self, name: str, object_id: str | None = None, modalities: Sequence[str] = ()) -> StepResult:
+        if self.steps >= self.budget:
+            raise BudgetExhausted(f"step budget of {self.budget} primitive actions spent")
+        self.steps += 1
+        with self.timed("simulator"):
+            result = self.sim.step(Action(name, object_id), modalities=tuple(modalities))
+        self.observation = result.observation
+        return result
+
+    def observe(self, modalities: Sequence[str]) -> Observation:
+        """Render the current view (not an action: costs no step)."""
+        with self.timed("rendering"):
+            self.observation = self.sim.observe(tuple(modalities))
+        return self.observation

@@ -1,0 +1,227 @@
+"""The Navigator: A* on the free-space map to a pose, and the map itself.
+
+`navigation=gt` is handed the true grid of reachable cells. `navigation=mapped`
+starts knowing nothing, treats unknown cells as passable (the only way to get
+anywhere), builds the map from depth as it moves, and replans when a
+MoveAhead is blocked (the cell ahead becomes occupied) or when the map shows
+its path crossing an obstacle.
+
+Mapping from depth: pixels are backprojected to the world; points near floor
+height make their cell free, points between `obstacle_min_height` and
+`obstacle_max_height` (enough of them in one view) make it occupied; cells the
+agent has stood on stay free. Every cell a depth point falls in counts as
+seen, which the Explorer uses.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from hiprl.controllers.acting import Actor
+from hiprl.controllers.search import AHEAD, UNREACHABLE, State, astar, heading_of, step_distances
+from hiprl.knowledge import FREE, OCCUPIED, KnowledgeView, SpaceWriter
+from hiprl.perception.geometry import Intrinsics, backproject
+from hiprl.sim.types import HORIZONS, AgentPose, Observation
+
+NAVIGATION_MODES = ("gt", "mapped")
+HORIZON_STEP = 30
+
+
+@dataclass
+class NavigationConfig:
+    """How the Navigator knows free space (`mode`) and how it maps it from depth."""
+
+    mode: str = "mapped"
+    floor_max_height: float = 0.05  # metres: depth points below this are floor
+    obstacle_min_height: float = 0.15
+    obstacle_max_height: float = 1.6
+    min_obstacle_points: int = 2  # per cell and view, before the cell is occupied
+    depth_stride: int = 2  # map every n-th pixel row and column
+    max_range: float = 5.0  # metres: depth further away is not mapped
+    max_replans: int = 40
+
+    def __post_init__(self):
+        if self.mode not in NAVIGATION_MODES:
+            raise ValueError(f"navigation mode must be one of {', '.join(NAVIGATION_MODES)}, got {self.mode!r}")
+        if self.depth_stride < 1:
+            raise ValueError(f"depth_stride must be at least 1, got {self.depth_stride}")
+        if not self.floor_max_height < self.obstacle_min_height < self.obstacle_max_height:
+            raise ValueError("need floor_max_height < obstacle_min_height < obstacle_max_height")
+
+    @property
+    def mapped(self) -> bool:
+        return self.mode == "mapped"
+
+
+@dataclass(frozen=True)
+class NavigationResult:
+    arrived: bool
+    steps: int
+    reason: str = ""
+
+
+def _horizon_steps(a: int, b: int) -> int:
+    return abs(a - b) // HORIZON_STEP
+
+
+class Navigator:
+    """Owns the space section: the map, coverage and visited poses."""
+
+    def __init__(self, view: KnowledgeView, writer: SpaceWriter, actor: Actor, config: NavigationConfig,
+                 intrinsics: Intrinsics, true_grid: np.ndarray | None = None):
+        self.view = view
+        self.writer = writer
+        self.actor = actor
+        self.config = config
+        self.intrinsics = intrinsics
+        if not config.mapped:
+            if true_grid is None:
+                raise ValueError("navigation=gt needs the true grid")
+            writer.set_cells(true_grid)
+        self._fields: dict[State, np.ndarray] = {}
+        self._fields_revision = -1
+
+    @property
+    def frame(self):
+        return self.view.space.frame
+
+    def state_of(self, pose: AgentPose) -> State:
+        a, b = self.frame.index(pose.cell)
+        return a, b, heading_of(pose.rotation)
+
+    def traversable(self) -> np.ndarray:
+        cells = self.view.space.cells
+        return cells == FREE if not self.config.mapped else cells != OCCUPIED
+
+    # --- perception of free space -------------------------------------------------
+
+    def observe(self, observation: Observation) -> None:
+        """Update the map (mapped mode) and coverage from an observation's depth."""
+        pose = observation.pose
+        if self.frame.contains(pose.cell):
+            a, b = self.frame.index(pose.cell)
+            self.writer.mark(np.array([a]), np.array([b]), FREE)
+        if observation.depth is None:
+            return
+        stride = self.config.depth_stride
+        depth = observation.depth[::stride, ::stride]
+        rows, cols = np.nonzero(np.isfinite(depth) & (depth > 0) & (depth <= self.config.max_range))
+        points = backproject(rows * stride, cols * stride, depth[rows, cols], pose, self.intrinsics)
+        a, b, inside = self.frame.indices_of_points(points[:, 0], points[:, 2])
+        a, b, height = a[inside], b[inside], points[inside, 1]
+        seen = np.zeros(self.frame.shape, dtype=bool)
+        seen[a, b] = True
+        self.writer.mark_seen(seen)
+        if not self.config.mapped:
+            return
+        obstacle = (height > self.config.obstacle_min_height) & (height < self.config.obstacle_max_height)
+        counts = np.zeros(self.frame.shape, dtype=np.int32)
+        np.add.at(counts, (a[obstacle], b[obstacle]), 1)
+        occupied = counts >= self.config.min_obstacle_points
+        floor = np.zeros(self.frame.shape, dtype=bool)
+        floor_points = height < self.config.floor_max_height
+        floor[a[floor_points], b[floor_points]] = True
+        for visited in self.view.space.visited:
+            if self.frame.contains(visited.cell):
+                occupied[self.frame.index(visited.cell)] = False
+        self.writer.mark(*np.nonzero(floor & ~occupied), FREE)
+        self.writer.mark(*np.nonzero(occupied), OCCUPIED)
+
+    # --- going places --------------------------------------------------------------
+
+    def path_to(self, pose: AgentPose) -> list[str] | None:
+        """Primitive actions from the current pose to `pose`, None when the map has no way."""
+        goal = self.state_of(pose)
+        if not self.frame.contains(pose.cell):
+            return None
+        path = astar(self.traversable(), self.state_of(self.actor.pose), goal)
+        if path is None:
+            return None
+        horizon = self.actor.pose.horizon
+        look = "LookDown" if pose.horizon > horizon else "LookUp"
+        return path + [look] * _horizon_steps(horizon, pose.horizon)
+
+    def go_to(self, pose: AgentPose) -> NavigationResult:
+        """Walk to `pose` (cell, heading, horizon), replanning when blocked.
+
+        Raises BudgetExhausted (from the Actor) when the episode's steps run out."""
+        if pose.horizon not in HORIZONS:
+            raise ValueError(f"horizon {pose.horizon} is not one of {HORIZONS}")
+        start_steps = self.actor.steps
+        modalities = ("depth",) if self.config.mapped else ()
+        for _ in range(self.config.max_replans):
+            with self.actor.timed("navigation planning"):
+                path = self.path_to(pose)
+            if path is None:
+                return NavigationResult(False, self.actor.steps - start_steps, "no path on the map")
+            if not path:
+                break
+            replan = False
+            for index, action in enumerate(path):
+                before = self.actor.pose
+                result = self.actor.step(action, modalities=modalities)
+                if not result.success:
+                    if action != "MoveAhead":
+                        return NavigationResult(False, self.actor.steps - start_steps, result.error)
+                    self._mark_blocked(before)
+                    replan = True
+                    break
+                if self.config.mapped:
+                    self.observe(result.observation)
+                    if not self._still_passable(path[index + 1:]):
+                        replan = True
+                        break
+            if not replan:
+                break
+        else:
+            return NavigationResult(False, self.actor.steps - start_steps, "too many replans")
+        here = self.actor.pose
+        arrived = (here.cell, heading_of(here.rotation), here.horizon) == (
+            pose.cell, heading_of(pose.rotation), pose.horizon)
+        self.writer.record_visit(here)
+        return NavigationResult(arrived, self.actor.steps - start_steps, "" if arrived else "stopped short")
+
+    def _mark_blocked(self, pose: AgentPose) -> None:
+        a, b, h = self.state_of(pose)
+        da, db = AHEAD[h]
+        if 0 <= a + da < self.frame.shape[0] and 0 <= b + db < self.frame.shape[1]:
+            self.writer.mark(np.array([a + da]), np.array([b + db]), OCCUPIED)
+
+    def _still_passable(self, remaining: list[str]) -> bool:
+        traversable = self.traversable()
+        a, b, h = self.state_of(self.actor.pose)
+        for action in remaining:
+            if action == "MoveAhead":
+                a, b = a + AHEAD[h][0], b + AHEAD[h][1]
+                if not traversable[a, b]:
+                    return False
+            elif action in ("RotateLeft", "RotateRight"):
+                h = (h + (1 if action == "RotateRight" else -1)) % len(AHEAD)
+        return True
+
+    # --- distances for planning ------------------------------------------------------
+
+    def distances(self, poses: list[AgentPose]) -> np.ndarray:
+        """(n, n) primitive-step path lengths between poses on the current map
+        (turns, moves and horizon changes); UNREACHABLE where no path exists.
+
+        Each pose's distance field is kept until the map changes, so replanning
+        with the same locations on an unchanged map costs table lookups only."""
+        if self._fields_revision != self.view.space.revision:
+            self._fields, self._fields_revision = {}, self.view.space.revision
+        states = [self.state_of(p) for p in poses]
+        missing = sorted({s for s in states if s not in self._fields})
+        if missing:
+            with self.actor.timed("distance tables"):
+                fields = step_distances(self.traversable(), missing)
+            self._fields.update(zip(missing, fields))
+        table = np.empty((len(poses), len(poses)), dtype=np.int64)
+        for i, (source, pose_i) in enumerate(zip(states, poses)):
+            field = self._fields[source]
+            for j, (target, pose_j) in enumerate(zip(states, poses)):
+                steps = int(field[target[2], target[0], target[1]])
+                table[i, j] = UNREACHABLE if steps == UNREACHABLE else steps + _horizon_steps(
+                    pose_i.horizon, pose_j.horizon)
+        return table

@@ -1,0 +1,244 @@
+"""The Planner controller: knowledge -> PDDL problem -> plan -> act -> detect -> replan.
+
+Locations are the agent's pose and the interaction poses of the known
+receptacles (receptacles sharing a pose share a location); distances are
+primitive-step path lengths on the current free-space map. The first plan
+action is executed (GotoLocation through the Navigator, the others as
+simulator interactions), the detector runs, the interaction section is
+updated to mirror the domain's effects, and the planner is asked again.
+
+With `replan_every_step` off, the rest of a plan is kept as long as acting
+went as the domain predicted and the detector learned nothing that changes a
+fact (a new object or receptacle, an object's container): replanning would
+start from the state the plan already expected, so it would only cost time.
+
+It returns, as a status and never an exception: goal_reached (the goal holds:
+the planner's empty plan), impossible (unsolvable from what is known),
+budget_exhausted, or planner_failed (timeout or error, with the planner's
+message).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from hiprl.controllers.acting import Actor, BudgetExhausted
+from hiprl.controllers.navigator import Navigator
+from hiprl.controllers.observer import Observer
+from hiprl.controllers.search import UNREACHABLE
+from hiprl.knowledge import FREE, InteractionWriter, KnowledgeView, KnownReceptacle
+from hiprl.planning import (
+    CloseObject, GotoLocation, ObjectState, OpenObject, PickupObject, Planner, PlanningProblem,
+    PlanningState, PlanStatus, PutObject, ReceptacleState, build_problem,
+)
+from hiprl.sim.types import CAMERA_HEIGHT, GRID_SIZE, HORIZONS, INTERACTION_DISTANCE, AgentPose
+
+PLANNER_STATUSES = ("goal_reached", "impossible", "budget_exhausted", "planner_failed")
+_FAILED = {PlanStatus.TIMEOUT: "planner_failed", PlanStatus.ERROR: "planner_failed"}
+
+
+@dataclass(frozen=True)
+class PlannerResult:
+    status: str  # one of PLANNER_STATUSES
+    steps: int  # primitive actions taken
+    plans: int  # planner calls made
+    message: str = ""
+    actions: tuple[str, ...] = ()  # the plan actions executed, in PDDL
+
+
+@dataclass
+class _Plan:
+    problem: PlanningProblem
+    locations: dict[str, AgentPose]
+    receptacles_at: dict[str, list[str]]
+    steps: list = field(default_factory=list)
+
+
+def _pose_key(pose: AgentPose) -> tuple:
+    return pose.cell, round(pose.rotation) % 360, pose.horizon
+
+
+def interaction_pose_near(view: KnowledgeView, receptacle: KnownReceptacle) -> AgentPose | None:
+    """A pose on a free cell within reach of a receptacle's box, facing it, for
+    receptacles the detector gave no interaction pose (no layout id)."""
+    space = view.space
+    box = receptacle.record.box
+    xs, zs = space.frame.cell_centres()
+    cx, cy, cz = box.centre
+    gap = np.hypot(np.maximum(np.maximum(box.min[0] - xs, xs - box.max[0]), 0),
+                   np.maximum(np.maximum(box.min[2] - zs, zs - box.max[2]), 0))
+    candidates = (space.cells == FREE) & (gap <= INTERACTION_DISTANCE - GRID_SIZE)
+    if not candidates.any():
+        return None
+    a, b = np.unravel_index(np.argmin(np.where(candidates, gap, np.inf)), gap.shape)
+    x, z = float(xs[a, b]), float(zs[a, b])
+    rotation = int(round(math.degrees(math.atan2(cx - x, cz - z)) / 90) * 90) % 360
+    pitch = math.degrees(math.atan2(CAMERA_HEIGHT - cy, max(math.hypot(cx - x, cz - z), 1e-6)))
+    horizon = min(HORIZONS, key=lambda h: abs(h - pitch))
+    return AgentPose(x=x, z=z, rotation=rotation, horizon=horizon)
+
+
+class PlannerController:
+    """Owns the interaction section: it is the controller that acts on objects."""
+
+    def __init__(self, view: KnowledgeView, writer: InteractionWriter, actor: Actor, navigator: Navigator,
+                 observer: Observer, planner: Planner, domain_text: str, timeout: float = 10.0,
+                 replan_every_step: bool = False, max_plans: int = 400):
+        self.view = view
+        self.writer = writer
+        self.actor = actor
+        self.navigator = navigator
+        self.observer = observer
+        self.planner = planner
+        self.domain_text = domain_text
+        self.timeout = timeout
+        self.replan_every_step = replan_every_step
+        self.max_plans = max_plans
+        self.plans = 0
+
+    # --- knowledge -> planning state ------------------------------------------------
+
+    def planning_state(self) -> tuple[PlanningState, dict[str, AgentPose], dict[str, list[str]]]:
+        here = self.actor.pose
+        poses: dict[tuple, AgentPose] = {_pose_key(here): here}
+        located: list[tuple[KnownReceptacle, tuple]] = []
+        for known in self.view.receptacles():
+            if known.status.unreachable:
+                continue
+            pose = known.record.interaction_pose or interaction_pose_near(self.view, known)
+            if pose is None or not self.navigator.frame.contains(pose.cell):
+                continue
+            poses.setdefault(_pose_key(pose), pose)
+            located.append((known, _pose_key(pose)))
+        keys = list(poses)
+        table = self.navigator.distances([poses[k] for k in keys])
+        reachable = {k for k, steps in zip(keys, table[0]) if steps != UNREACHABLE}
+        names = {k: f"loc{i}" for i, k in enumerate(keys) if k in reachable}
+        # A pair with no path (possible on a partial map) gets a cost no plan would choose.
+        worst = int(table[table != UNREACHABLE].max(initial=0)) * 10 + 1000
+        distances = {(names[a], names[b]): int(table[i, j]) if table[i, j] != UNREACHABLE else worst
+                     for i, a in enumerate(keys) if a in names for j, b in enumerate(keys) if b in names}
+        receptacles, receptacles_at = [], {}
+        for known, key in located:
+            if key not in names:
+                continue
+            receptacles.append(ReceptacleState(
+                id=known.record_id, receptacle_class=known.receptacle_class, location=names[key],
+                openable=known.record.openable, opened=known.status.opened, checked=known.status.checked,
+                full=known.status.full))
+            receptacles_at.setdefault(names[key], []).append(known.record_id)
+        included = {r.id for r in receptacles}
+        objects = []
+        for known in self.view.objects():
+            if known.record_id in self.view.abandoned_objects:
+                continue
+            if known.held or known.container in included:
+                objects.append(ObjectState(id=known.record_id, object_class=known.object_class,
+                                           receptacle=None if known.held else known.container))
+        held = self.view.held
+        state = PlanningState(agent_location=names[_pose_key(here)], locations=tuple(names.values()),
+                              distances=distances, receptacles=tuple(receptacles), objects=tuple(objects),
+                              held=held.record_id if held is not None else None)
+        return state, {names[k]: poses[k] for k in names}, receptacles_at
+
+    def _plan(self):
+        goal = self.view.goal
+        if goal is None:
+            raise ValueError("the planner needs a goal in the knowledge state")
+        with self.actor.timed("planning state"):
+            state, locations, receptacles_at = self.planning_state()
+            bindings = {"object_type": goal.object_class}
+            if goal.receptacle_class is not None:
+                bindings["receptacle_type"] = goal.receptacle_class
+            problem = build_problem(state, goal.template, **bindings)
+        with self.actor.timed("planner"):
+            result = self.planner.solve(self.domain_text, problem.text, timeout=self.timeout)
+        self.plans += 1
+        return result, _Plan(problem, locations, receptacles_at, list(problem.resolved_plan(result)))
+
+    # --- acting -------------------------------------------------------------------------
+
+    def _look(self) -> None:
+        self.observer.look()
+
+    def _execute(self, action, plan: _Plan) -> bool:
+        """Carry out one plan action; update the interaction section as the domain says."""
+        if isinstance(action, GotoLocation):
+            result = self.navigator.go_to(plan.locations[action.end])
+            self._look()
+            for receptacle_id in plan.receptacles_at.get(action.end, []):
+                if not result.arrived:
+                    self.writer.set_status(receptacle_id, unreachable=True)
+                    continue
+                known = self.view.receptacle(receptacle_id)
+                if not known.record.openable or known.status.opened:
+                    self.writer.set_status(receptacle_id, checked=True)
+            return result.arrived
+        if isinstance(action, (OpenObject, CloseObject, PutObject)):
+            known = self.view.receptacle(action.receptacle)
+            name = type(action).__name__
+            if known.record.instance_id is None:
+                self.writer.set_status(action.receptacle, unreachable=True)
+                return False
+            step = self.actor.step(name, known.record.instance_id)
+            if isinstance(action, OpenObject) and step.success:
+                self.writer.set_status(action.receptacle, opened=True, checked=True)
+                self._look()
+            elif isinstance(action, CloseObject) and step.success:
+                self.writer.set_status(action.receptacle, opened=False)
+            elif isinstance(action, PutObject) and step.success:
+                self.writer.put(action.receptacle)
+                self.writer.set_status(action.receptacle, full=True)  # the domain's effect: one object each
+            elif isinstance(action, PutObject) and "full" in step.error.lower():
+                self.writer.set_status(action.receptacle, full=True)
+            elif not step.success:
+                self.writer.set_status(action.receptacle, unreachable=True)
+            return step.success
+        if isinstance(action, PickupObject):
+            known = self.view.object(action.obj)
+            if known.record.instance_id is None:
+                self.writer.abandon_object(action.obj)
+                return False
+            step = self.actor.step("PickupObject", known.record.instance_id)
+            if step.success:
+                self.writer.pick_up(action.obj)
+            else:
+                self.writer.abandon_object(action.obj)
+            return step.success
+        raise ValueError(f"the planner controller cannot execute {action!r}")
+
+    def run(self, max_steps: int | None = None) -> PlannerResult:
+        """Plan, act and replan until the goal holds, is impossible, or steps run out."""
+        start, executed = self.actor.steps, []
+        plan: _Plan | None = None
+
+        def done(status: str, message: str = "") -> PlannerResult:
+            return PlannerResult(status, self.actor.steps - start, self.plans, message, tuple(executed))
+
+        try:
+            while True:
+                if max_steps is not None and self.actor.steps - start >= max_steps:
+                    return done("budget_exhausted", f"planner step budget of {max_steps} spent")
+                if plan is None or not plan.steps:
+                    if self.plans >= self.max_plans:
+                        return done("planner_failed", f"no end after {self.max_plans} plans")
+                    result, plan = self._plan()
+                    if result.status == PlanStatus.GOAL_ALREADY_TRUE:
+                        return done("goal_reached")
+                    if result.status == PlanStatus.UNSOLVABLE:
+                        return done("impossible", result.message)
+                    if result.status in _FAILED:
+                        return done(_FAILED[result.status], f"{result.status}: {result.message}")
+                    if not plan.steps:
+                        return done("goal_reached")
+                    revision = self.view.revision[0]
+                action = plan.steps.pop(0)
+                executed.append(action.to_pddl())
+                succeeded = self._execute(action, plan)
+                if not succeeded or self.replan_every_step or self.view.revision[0] != revision:
+                    plan = None
+        except BudgetExhausted as stop:
+            return done("budget_exhausted", str(stop))

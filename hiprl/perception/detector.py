@@ -1,0 +1,101 @@
+"""Object detectors: one view in, 3D detections in the world frame out.
+
+A detector sees only what an agent could: the observation (images and pose)
+and the camera intrinsics, never the simulator's metadata. The GT detector
+reads the simulator's instance masks and depth; a learned one predicts masks
+and depth from RGB and returns the same `Detection`s, so everything
+downstream (fusion, knowledge, planner) is shared.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from hiprl.knowledge.records import Box3D
+from hiprl.ontology import AI2THOR_TO_IQUAD, SMALL_OBJECT_CLASSES
+from hiprl.perception.geometry import Intrinsics, backproject
+from hiprl.sim.types import Observation
+
+
+@dataclass(frozen=True)
+class Detection:
+    """One object seen in one view.
+
+    `object_class` is an IQUAD class (small object or receptacle);
+    `instance_id` is the simulator's id when the detector knows it (GT does,
+    a learned detector does not), which lets fusion tell two touching objects
+    apart and lets interactions name their target.
+    """
+
+    object_class: str
+    box: Box3D
+    score: float
+    pixels: int
+    instance_id: str | None = None
+
+    @property
+    def is_receptacle(self) -> bool:
+        return self.object_class not in SMALL_OBJECT_CLASSES
+
+
+@runtime_checkable
+class Detector(Protocol):
+    #: the observation modalities `detect` needs
+    modalities: tuple[str, ...]
+
+    def detect(self, observation: Observation, intrinsics: Intrinsics) -> list[Detection]: ...
+
+
+def iquad_class_of_instance(instance_id: str) -> str | None:
+    """IQUAD class of a simulator id ("Cabinet|+00.68|+02.02|-02.46", "Mug|1"), None if outside IQUAD."""
+    name = instance_id.split("|", 1)[0]
+    if name in SMALL_OBJECT_CLASSES:
+        return name
+    return AI2THOR_TO_IQUAD.get(name)
+
+
+@dataclass
+class GroundTruthDetector:
+    """`perception=gt`: the simulator's instance masks and depth, backprojected.
+
+    Instances covering fewer than `min_pixels` pixels are ignored (a sliver at
+    the image edge says little about the box). The held object is not a
+    detection: it travels with the agent.
+    """
+
+    min_pixels: int = 4
+    modalities: tuple[str, ...] = ("segmentation", "depth")
+
+    def __post_init__(self):
+        if self.min_pixels < 1:
+            raise ValueError(f"min_pixels must be at least 1, got {self.min_pixels}")
+        self.modalities = tuple(self.modalities)
+
+    def detect(self, observation: Observation, intrinsics: Intrinsics) -> list[Detection]:
+        if observation.segmentation is None or observation.depth is None:
+            raise ValueError("the GT detector needs an observation with segmentation and depth")
+        labels = observation.segmentation.ravel()
+        counts = np.bincount(labels, minlength=len(observation.instance_ids))
+        order = np.argsort(labels, kind="stable")
+        starts = np.concatenate([[0], np.cumsum(counts)])
+        width = observation.segmentation.shape[1]
+        depth = observation.depth.ravel()
+        valid = np.isfinite(depth) & (depth > 0)
+        detections = []
+        for index in np.flatnonzero(counts >= self.min_pixels):
+            instance_id = observation.instance_ids[index]
+            if index == 0 or instance_id == observation.held_object:
+                continue
+            object_class = iquad_class_of_instance(instance_id)
+            if object_class is None:
+                continue
+            pixels = order[starts[index]:starts[index + 1]]
+            pixels = pixels[valid[pixels]]
+            if len(pixels) < self.min_pixels:
+                continue
+            points = backproject(pixels // width, pixels % width, depth[pixels], observation.pose, intrinsics)
+            detections.append(Detection(object_class, Box3D.around(points), 1.0, int(len(pixels)), instance_id))
+        return detections

@@ -1,0 +1,112 @@
+"""Tracking detections over time: merging each view's detections into the knowledge state.
+
+A new detection joins a known record of the same class when their 3D IoU
+exceeds `merge_iou` (the paper's 0.3); the record's box becomes the box
+around both. When the detector knows instance ids, two records with
+different ids never merge and the same id always does (its box is replaced,
+not grown, when the object has moved away from where it was). Boxes are
+padded to `min_extent` for the IoU, since a surface seen face-on is flat.
+
+Each small object is assigned the receptacle that contains or supports it:
+among known receptacles that can hold its class, the one whose box is
+nearest its centre (0 inside), the smaller one on ties, within
+`container_margin` metres.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from hiprl.knowledge.records import Box3D
+from hiprl.knowledge.state import DetectionsWriter, KnowledgeView
+from hiprl.ontology import OPENABLE_CLASSES, can_contain
+from hiprl.perception.detector import Detection
+from hiprl.sim.types import AgentPose
+
+
+@dataclass(frozen=True)
+class FusionResult:
+    new_objects: tuple[str, ...]
+    new_receptacles: tuple[str, ...]
+    updated: tuple[str, ...]
+
+
+class DetectionFusion:
+    """Owns the detections section: integrates each view's detections into it."""
+
+    def __init__(self, view: KnowledgeView, writer: DetectionsWriter, merge_iou: float = 0.3,
+                 min_extent: float = 0.05, container_margin: float = 0.3,
+                 interaction_poses: Mapping[str, AgentPose] | None = None):
+        if not 0.0 <= merge_iou < 1.0:
+            raise ValueError(f"merge_iou must be in [0, 1), got {merge_iou}")
+        self.view = view
+        self.writer = writer
+        self.merge_iou = merge_iou
+        self.min_extent = min_extent
+        self.container_margin = container_margin
+        self.interaction_poses = dict(interaction_poses or {})
+
+    def _match(self, detection: Detection, records: Iterable) -> tuple[object | None, bool]:
+        """The record a detection belongs to, and whether it has moved (same id, no overlap)."""
+        box = detection.box.padded(self.min_extent)
+        best, best_iou = None, self.merge_iou
+        for record in records:
+            if record.instance_id is not None and detection.instance_id is not None:
+                if record.instance_id == detection.instance_id:
+                    iou = record.box.padded(self.min_extent).iou(box)
+                    return record, iou == 0.0
+                continue
+            iou = record.box.padded(self.min_extent).iou(box)
+            if iou > best_iou:
+                best, best_iou = record, iou
+        return best, False
+
+    def integrate(self, detections: Iterable[Detection]) -> FusionResult:
+        detections = list(detections)
+        new_objects, new_receptacles, updated = [], [], []
+        # Receptacles first, so that objects seen in this same view find their container.
+        for detection in (d for d in detections if d.is_receptacle):
+            same_class = [k.record for k in self.view.receptacles()
+                          if k.receptacle_class == detection.object_class]
+            record, _ = self._match(detection, same_class)
+            if record is None:
+                pose = self.interaction_poses.get(detection.instance_id) if detection.instance_id else None
+                new_receptacles.append(self.writer.add_receptacle(
+                    detection.object_class, detection.box, detection.score, detection.instance_id,
+                    openable=detection.object_class in OPENABLE_CLASSES, interaction_pose=pose))
+            else:
+                self.writer.update_receptacle(record.record_id, box=record.box.union(detection.box),
+                                              score=max(record.score, detection.score))
+                updated.append(record.record_id)
+        receptacles = [k.record for k in self.view.receptacles()]
+        for detection in (d for d in detections if not d.is_receptacle):
+            same_class = [k.record for k in self.view.objects()
+                          if k.object_class == detection.object_class and not k.held]
+            record, moved = self._match(detection, same_class)
+            if record is None:
+                container = self.container_of(detection.object_class, detection.box, receptacles)
+                new_objects.append(self.writer.add_object(detection.object_class, detection.box, detection.score,
+                                                          detection.instance_id, container))
+            else:
+                box = detection.box if moved else record.box.union(detection.box)
+                self.writer.update_object(record.record_id, box=box, score=max(record.score, detection.score),
+                                          container=self.container_of(record.object_class, box, receptacles))
+                updated.append(record.record_id)
+        return FusionResult(tuple(new_objects), tuple(new_receptacles), tuple(updated))
+
+    def container_of(self, object_class: str, box: Box3D, receptacles) -> str | None:
+        centre = np.asarray(box.centre)
+        bottom = np.array([centre[0], box.min[1], centre[2]])
+        best, best_key = None, (self.container_margin, np.inf)
+        for record in receptacles:
+            if not can_contain(record.receptacle_class, object_class):
+                continue
+            # Resting on a surface puts the object's bottom at the box's top, its centre above it.
+            distance = min(record.box.distance_to(centre), record.box.distance_to(bottom))
+            key = (distance, record.box.volume)
+            if key <= best_key:
+                best, best_key = record.record_id, key
+        return best
