@@ -57,7 +57,6 @@ class _Space:
         self.seen = np.zeros(frame.shape, dtype=bool)
         self.visited: list[AgentPose] = []
         self.revision = 0  # bumps whenever a cell of the map changes
-        self.seen_revision = 0
 
 
 class _Detections:
@@ -88,8 +87,6 @@ class SpaceView:
 
     def __init__(self, space: _Space):
         self.__space = space
-        self.__cells: tuple[int, np.ndarray] | None = None
-        self.__seen: tuple[int, np.ndarray] | None = None
 
     @property
     def frame(self) -> GridFrame:
@@ -97,17 +94,13 @@ class SpaceView:
 
     @property
     def cells(self) -> np.ndarray:
-        """(nx, nz) int8: UNKNOWN, FREE or OCCUPIED."""
-        if self.__cells is None or self.__cells[0] != self.__space.revision:
-            self.__cells = (self.__space.revision, _read_only(self.__space.cells))
-        return self.__cells[1]
+        """(nx, nz) int8: UNKNOWN, FREE or OCCUPIED (a read-only copy)."""
+        return _read_only(self.__space.cells)
 
     @property
     def seen(self) -> np.ndarray:
-        """(nx, nz) bool: cells that have been inside the camera's view at a detection."""
-        if self.__seen is None or self.__seen[0] != self.__space.seen_revision:
-            self.__seen = (self.__space.seen_revision, _read_only(self.__space.seen))
-        return self.__seen[1]
+        """(nx, nz) bool: cells that have been inside the camera's view at a detection (a read-only copy)."""
+        return _read_only(self.__space.seen)
 
     @property
     def visited(self) -> tuple[AgentPose, ...]:
@@ -199,7 +192,6 @@ class SpaceWriter:
     def mark_seen(self, mask: np.ndarray) -> None:
         if np.any(mask & ~self.__space.seen):
             self.__space.seen |= mask
-            self.__space.seen_revision += 1
 
     def record_visit(self, pose: AgentPose) -> None:
         self.__space.visited.append(pose)

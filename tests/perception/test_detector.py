@@ -1,0 +1,116 @@
+import numpy as np
+import pytest
+
+from hiprl.knowledge import Box3D, GridFrame, KnowledgeState
+from hiprl.perception import DetectionFusion, GroundTruthDetector, backproject, iquad_class_of_instance, project
+from hiprl.sim.types import AgentPose
+from synthetic_views import INTRINSICS, intrinsics, render
+
+COUNTER = ("CounterTop|+00.00|+00.90|+02.00", (-1.0, 0.0, 1.7), (1.0, 0.9, 2.3))
+MUG = ("Mug|1", (0.1, 0.9, 1.9), (0.2, 1.0, 2.0))
+POSE = AgentPose(0.0, 0.0, rotation=0, horizon=30)
+
+
+def scene(*items):
+    return {name: (low, high) for name, low, high in items}
+
+
+def test_backproject_inverts_project():
+    points = np.array([[0.3, 0.5, 2.0], [-0.7, 1.2, 1.1], [0.0, 0.0, 3.0]])
+    pose = AgentPose(0.25, -0.5, rotation=90, horizon=30)
+    rows, cols, depth = project(points, pose, INTRINSICS)
+    np.testing.assert_allclose(backproject(rows, cols, depth, pose, INTRINSICS), points, atol=1e-9)
+
+
+def test_class_comes_from_the_id_and_receptacles_map_to_iquad():
+    assert iquad_class_of_instance("Mug|1") == "Mug"
+    assert iquad_class_of_instance("Drawer|+00.95|+00.22|-02.20") == "Cabinet"
+    assert iquad_class_of_instance("CounterTop|+00.69|+00.95|-02.48") == "TableTop"
+    assert iquad_class_of_instance("StoveKnob|1") is None
+
+
+def test_gt_boxes_match_the_true_boxes():
+    observation = render(scene(COUNTER, MUG), POSE, size=256)
+    detections = {d.instance_id: d for d in GroundTruthDetector().detect(observation, intrinsics(256))}
+    assert set(detections) == {COUNTER[0], MUG[0]}
+    mug = detections[MUG[0]]
+    assert mug.object_class == "Mug" and not mug.is_receptacle
+    # Seen from above and in front: the visible faces span the whole mug, up to a pixel's footprint.
+    np.testing.assert_allclose(mug.box.min, MUG[1], atol=0.03)
+    np.testing.assert_allclose(mug.box.max, MUG[2], atol=0.04)
+    assert mug.box.iou(Box3D(MUG[1], MUG[2])) > 0.6
+    counter = detections[COUNTER[0]]
+    assert counter.object_class == "TableTop"
+    visible = Box3D(COUNTER[1], COUNTER[2])
+    assert counter.box.intersection_volume(visible) / counter.box.volume > 0.95
+
+
+def test_the_held_object_is_not_a_detection():
+    observation = render(scene(COUNTER, MUG), POSE)
+    observation.held_object = MUG[0]
+    assert [d.instance_id for d in GroundTruthDetector().detect(observation, INTRINSICS)] == [COUNTER[0]]
+
+
+def test_missing_modalities_are_a_clear_error():
+    observation = render(scene(MUG), POSE)
+    observation.depth = None
+    with pytest.raises(ValueError, match="segmentation and depth"):
+        GroundTruthDetector().detect(observation, INTRINSICS)
+
+
+@pytest.fixture
+def knowledge():
+    return KnowledgeState(GridFrame.around(np.array([[-1.0, 0.0], [1.0, 2.5]])))
+
+
+def anonymous(detections):
+    """The same detections as a learned detector would give them: no instance ids."""
+    from dataclasses import replace
+    return [replace(d, instance_id=None) for d in detections]
+
+
+def test_fusion_merges_two_views_of_one_object_by_iou(knowledge):
+    fusion = DetectionFusion(knowledge.view, knowledge.claim_detections(), merge_iou=0.3)
+    detector = GroundTruthDetector()
+    for pose in (POSE, AgentPose(0.25, 0.0, rotation=0, horizon=30), AgentPose(-0.25, 0.25, rotation=0, horizon=30)):
+        fusion.integrate(anonymous(detector.detect(render(scene(COUNTER, MUG), pose, size=128), intrinsics(128))))
+    assert len(knowledge.view.objects()) == 1
+    assert len(knowledge.view.receptacles()) == 1
+    mug = knowledge.view.objects()[0]
+    assert mug.record.box.iou(Box3D(MUG[1], MUG[2])) > 0.4
+    assert mug.container == knowledge.view.receptacles()[0].record_id  # resting on the counter
+
+
+def test_fusion_keeps_separate_objects_apart(knowledge):
+    other = ("Mug|2", (-0.4, 0.9, 1.9), (-0.3, 1.0, 2.0))
+    fusion = DetectionFusion(knowledge.view, knowledge.claim_detections(), merge_iou=0.3)
+    detections = GroundTruthDetector().detect(render(scene(COUNTER, MUG, other), POSE), INTRINSICS)
+    fusion.integrate(anonymous(detections))
+    fusion.integrate(anonymous(detections))
+    assert len(knowledge.view.objects()) == 2
+
+
+def test_fusion_threshold_is_configurable(knowledge):
+    fusion = DetectionFusion(knowledge.view, knowledge.claim_detections(), merge_iou=0.3)
+    box = Box3D((0.0, 0.0, 0.0), (1.0, 1.0, 1.0))
+    shifted = Box3D((0.5, 0.0, 0.0), (1.5, 1.0, 1.0))  # IoU 1/3
+    from hiprl.perception import Detection
+    fusion.integrate([Detection("Mug", box, 1.0, 10)])
+    fusion.integrate([Detection("Mug", shifted, 1.0, 10)])
+    assert len(knowledge.view.objects()) == 1
+    fusion.merge_iou = 0.5
+    fusion.integrate([Detection("Mug", Box3D((2.0, 0.0, 0.0), (3.0, 1.0, 1.0)), 1.0, 10)])
+    fusion.integrate([Detection("Mug", Box3D((2.5, 0.0, 0.0), (3.5, 1.0, 1.0)), 1.0, 10)])
+    assert len(knowledge.view.objects()) == 3
+
+
+def test_an_object_inside_a_cabinet_gets_the_cabinet(knowledge):
+    cabinet = ("Cabinet|+00.00|+00.40|+02.00", (-0.3, 0.0, 1.8), (0.3, 0.8, 2.3))
+    cup = ("Bowl|1", (-0.1, 0.1, 2.0), (0.1, 0.2, 2.2))
+    fusion = DetectionFusion(knowledge.view, knowledge.claim_detections())
+    from hiprl.perception import Detection
+    fusion.integrate([Detection("Cabinet", Box3D(cabinet[1], cabinet[2]), 1.0, 100, cabinet[0]),
+                      Detection("TableTop", Box3D((-1.0, 0.8, 1.7), (1.0, 0.9, 2.3)), 1.0, 100, COUNTER[0]),
+                      Detection("Bowl", Box3D(cup[1], cup[2]), 1.0, 10, cup[0])])
+    bowl = knowledge.view.objects()[0]
+    assert knowledge.view.receptacle(bowl.container).receptacle_class == "Cabinet"
