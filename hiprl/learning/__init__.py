@@ -1,0 +1,15 @@
+"""The learned parts of HIP-RL: the Meta-Controller network, its environments, A3C training,
+checkpoints and the evaluation policy (and the Language Only model)."""
+
+from hiprl.learning.a3c import A3CConfig, TrainingResult, train
+from hiprl.learning.checkpoint import CheckpointError, load_checkpoint
+from hiprl.learning.environment import EpisodeOutcome, LearningEnv, MetaObservation, RewardConfig
+from hiprl.learning.network import ANSWERS, MetaControllerNetwork, NetworkConfig
+from hiprl.learning.policy import Decision, Policy, load_policy, run_episode
+from hiprl.learning.vocabulary import Vocabulary, default_vocabulary
+
+__all__ = [
+    "A3CConfig", "ANSWERS", "CheckpointError", "Decision", "EpisodeOutcome", "LearningEnv", "MetaControllerNetwork",
+    "MetaObservation", "NetworkConfig", "Policy", "RewardConfig", "TrainingResult", "Vocabulary",
+    "default_vocabulary", "load_checkpoint", "load_policy", "run_episode", "train",
+]

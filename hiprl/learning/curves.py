@@ -1,0 +1,64 @@
+"""Learning curves: one row per logging window, against hierarchical and environment steps.
+
+Rows go to `learning_curve.jsonl` and `learning_curve.csv` in the run
+directory, and to an experiment logger (the runner's NullLogger or
+WandbLogger: anything with `log(values, step)`) when one is given.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any, Protocol
+
+CURVE_FIELDS: tuple[str, ...] = (
+    "hierarchical_steps", "environment_steps", "episodes", "updates", "wall_seconds",
+    "return", "success", "episode_length", "episode_learner_steps",
+    "policy_loss", "value_loss", "entropy", "answer_loss",
+)
+
+
+class ExperimentLogger(Protocol):
+    def log(self, values: dict[str, float], step: int) -> None: ...
+
+
+class CurveWriter:
+    def __init__(self, run_dir: str | Path, logger: ExperimentLogger | None = None) -> None:
+        run_dir = Path(run_dir)
+        run_dir.mkdir(parents=True, exist_ok=True)
+        self.jsonl_path = run_dir / "learning_curve.jsonl"
+        self.csv_path = run_dir / "learning_curve.csv"
+        self.logger = logger
+
+    def rows(self) -> list[dict[str, Any]]:
+        if not self.jsonl_path.is_file():
+            return []
+        return [json.loads(line) for line in self.jsonl_path.read_text().splitlines() if line.strip()]
+
+    def keep_until(self, hierarchical_steps: int) -> None:
+        """On resume: drop rows written after the checkpoint, so no window is counted twice."""
+        kept = [row for row in self.rows() if row["hierarchical_steps"] <= hierarchical_steps]
+        self._rewrite(kept)
+
+    def write(self, row: dict[str, Any]) -> None:
+        row = {name: row.get(name) for name in CURVE_FIELDS}
+        with open(self.jsonl_path, "a") as stream:
+            stream.write(json.dumps(row) + "\n")
+        new_csv = not self.csv_path.is_file()
+        with open(self.csv_path, "a", newline="") as stream:
+            writer = csv.DictWriter(stream, fieldnames=CURVE_FIELDS)
+            if new_csv:
+                writer.writeheader()
+            writer.writerow(row)
+        if self.logger is not None:
+            self.logger.log({k: v for k, v in row.items() if v is not None}, step=row["hierarchical_steps"])
+
+    def _rewrite(self, rows: Iterable[dict[str, Any]]) -> None:
+        rows = list(rows)
+        self.jsonl_path.write_text("".join(json.dumps(row) + "\n" for row in rows))
+        with open(self.csv_path, "w", newline="") as stream:
+            writer = csv.DictWriter(stream, fieldnames=CURVE_FIELDS)
+            writer.writeheader()
+            writer.writerows(rows)
