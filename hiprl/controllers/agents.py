@@ -26,11 +26,12 @@ from hiprl.controllers.navigator import NavigationConfig, Navigator
 from hiprl.controllers.observer import Observer
 from hiprl.controllers.planner import PlannerController, PlannerResult
 from hiprl.controllers.scanner import SCAN_HORIZONS, scan_stops
-from hiprl.knowledge import Box3D, Goal, GridFrame, KnowledgeState
+from hiprl.knowledge import Box3D, Goal, GridFrame, KnowledgeState, KnowledgeView
 from hiprl.perception import DetectionFusion, Detector, GroundTruthDetector
 from hiprl.planning import DOMAIN_PATH, Planner, get_planner, load_domain
 
 DEFAULT_MAX_STEPS = 1000
+GRID_MARGIN = 4  # cells of map beyond the reachable floor: the furniture and walls around it
 
 
 @dataclass
@@ -42,6 +43,7 @@ class EpisodeOutcome:
     status: str  # why it stopped: goal_reached, impossible, budget_exhausted, planner_failed, ...
     trace: list[dict[str, Any]] = field(default_factory=list)  # what each controller did
     seconds: dict[str, float] = field(default_factory=dict)  # wall time by activity
+    knowledge: KnowledgeView | None = field(default=None, repr=False, compare=False)  # what it knew at the end
 
 
 def goal_of(episode: Any) -> Goal:
@@ -68,7 +70,7 @@ class _Episode:
         self.actor = Actor(sim, max_steps)
         self.actor.reset(episode.seed)
         layout = sim.layout
-        self.knowledge = KnowledgeState(GridFrame.around(layout.floor))
+        self.knowledge = KnowledgeState(GridFrame.around(layout.floor, margin=GRID_MARGIN))
         view = self.knowledge.view
         frame = view.space.frame
         self.goal = goal_of(episode)
@@ -90,14 +92,15 @@ class _Episode:
     def plan(self) -> PlannerResult:
         result = self.planner.run()
         self.trace.append({"controller": "planner", "status": result.status, "steps": result.steps,
-                           "plans": result.plans, "actions": list(result.actions), "message": result.message})
+                           "plans": result.plans, "actions": list(result.actions),
+                           "failures": list(result.failures), "message": result.message})
         return result
 
     def outcome(self, status: str, started: float) -> EpisodeOutcome:
         seconds = {k: round(v, 4) for k, v in self.actor.seconds.items()}
         seconds["total"] = round(time.perf_counter() - started, 4)
         return EpisodeOutcome(answer(self.knowledge.view, self.goal), self.actor.steps, status, self.trace,
-                              seconds)
+                              seconds, self.knowledge.view)
 
 
 @dataclass

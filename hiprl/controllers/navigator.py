@@ -36,7 +36,7 @@ class NavigationConfig:
     mode: str = "mapped"
     floor_max_height: float = 0.05  # metres: depth points below this are floor
     obstacle_min_height: float = 0.15
-    obstacle_max_height: float = 1.6
+    obstacle_max_height: float = 1.3  # above it, furniture hangs over the floor (upper cabinets)
     min_obstacle_points: int = 2  # per cell and view, before the cell is occupied
     depth_stride: int = 2  # map every n-th pixel row and column
     max_range: float = 5.0  # metres: depth further away is not mapped

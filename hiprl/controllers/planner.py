@@ -47,6 +47,7 @@ class PlannerResult:
     plans: int  # planner calls made
     message: str = ""
     actions: tuple[str, ...] = ()  # the plan actions executed, in PDDL
+    failures: tuple[str, ...] = ()  # "action: reason" for each action that did not succeed
 
 
 @dataclass
@@ -98,6 +99,7 @@ class PlannerController:
         self.replan_every_step = replan_every_step
         self.max_plans = max_plans
         self.plans = 0
+        self._failure = ""
 
     # --- knowledge -> planning state ------------------------------------------------
 
@@ -169,6 +171,7 @@ class PlannerController:
         if isinstance(action, GotoLocation):
             result = self.navigator.go_to(plan.locations[action.end])
             self._look()
+            self._failure = result.reason
             for receptacle_id in plan.receptacles_at.get(action.end, []):
                 if not result.arrived:
                     self.writer.set_status(receptacle_id, unreachable=True)
@@ -182,8 +185,10 @@ class PlannerController:
             name = type(action).__name__
             if known.record.instance_id is None:
                 self.writer.set_status(action.receptacle, unreachable=True)
+                self._failure = "no simulator id to act on"
                 return False
             step = self.actor.step(name, known.record.instance_id)
+            self._failure = step.error
             if isinstance(action, OpenObject) and step.success:
                 self.writer.set_status(action.receptacle, opened=True, checked=True)
                 self._look()
@@ -201,8 +206,10 @@ class PlannerController:
             known = self.view.object(action.obj)
             if known.record.instance_id is None:
                 self.writer.abandon_object(action.obj)
+                self._failure = "no simulator id to act on"
                 return False
             step = self.actor.step("PickupObject", known.record.instance_id)
+            self._failure = step.error
             if step.success:
                 self.writer.pick_up(action.obj)
             else:
@@ -212,11 +219,12 @@ class PlannerController:
 
     def run(self, max_steps: int | None = None) -> PlannerResult:
         """Plan, act and replan until the goal holds, is impossible, or steps run out."""
-        start, executed = self.actor.steps, []
+        start, executed, failures = self.actor.steps, [], []
         plan: _Plan | None = None
 
         def done(status: str, message: str = "") -> PlannerResult:
-            return PlannerResult(status, self.actor.steps - start, self.plans, message, tuple(executed))
+            return PlannerResult(status, self.actor.steps - start, self.plans, message, tuple(executed),
+                                 tuple(failures))
 
         try:
             while True:
@@ -238,6 +246,8 @@ class PlannerController:
                 action = plan.steps.pop(0)
                 executed.append(action.to_pddl())
                 succeeded = self._execute(action, plan)
+                if not succeeded:
+                    failures.append(f"{executed[-1]}: {self._failure}")
                 if not succeeded or self.replan_every_step or self.view.revision[0] != revision:
                     plan = None
         except BudgetExhausted as stop:
