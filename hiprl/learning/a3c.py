@@ -184,9 +184,11 @@ def _run_worker(worker: int, shared: _Shared, network_config: NetworkConfig, voc
     `after_episode` (in-process training only) lets the trainer log and checkpoint."""
     device = config.worker_device
     env = factory.make_env(worker)
-    mismatch = network_config.mismatch(env)
-    if mismatch is not None:
-        raise ConfigError(f"the training environment has {mismatch}")
+    if env.map_channels != network_config.map_channels or tuple(env.actions) != network_config.actions:
+        raise ConfigError(
+            f"the environment has actions {list(env.actions)} and {env.map_channels} map channels; "
+            f"the network expects {list(network_config.actions)} and {network_config.map_channels}"
+        )
     local = MetaControllerNetwork(network_config).to(device)
     observation = env.reset(factory.episode(worker, int(shared.worker_counters[worker, WORKER_EPISODES])))
     hidden = local.initial_hidden().to(device)

@@ -20,7 +20,6 @@ class MetaObservation:
     object_map: np.ndarray  # (C, H, W) float32: the top-down detected-object map
     text: str  # the question (IQA) or task (VSP); the learner encodes it with its vocabulary
     image: np.ndarray  # (S, S, 3) uint8: the current view
-    features: np.ndarray  # (F,) float32: what the controllers report (last status, the Answerer's reading, ...)
 
 
 @dataclass(frozen=True)
@@ -50,7 +49,6 @@ class EpisodeOutcome:
 class LearningEnv(Protocol):
     actions: tuple[str, ...]  # names of what `step` chooses between
     map_channels: int
-    feature_dim: int
     answers: bool  # whether `step` takes an answer (IQA)
 
     def reset(self, episode: Any) -> MetaObservation: ...

@@ -6,9 +6,7 @@ Two branches, both conditioned on the question (IQA) or task (VSP) embedding:
 - image: small CNN features of the current image with the embedding tiled
   over them, a question-conditioned spatial attention, then a GRU for
   temporal context (the object map is additive and needs none).
-Both feed one fully connected layer (with the question embedding and the
-controllers' report: last controller and status, the rule-based Answerer's
-reading of the map, budget used) with heads for the policy (over the
+Both feed one fully connected layer with heads for the policy (over the
 configured actions: direct controllers, or primitive actions for Learning
 Only), the value and, for IQA, the answer.
 """
@@ -23,7 +21,7 @@ import torch
 from torch import nn
 from torch.nn import functional as F
 
-from hiprl.learning.environment import LearningEnv, MetaObservation
+from hiprl.learning.environment import MetaObservation
 from hiprl.learning.vocabulary import Vocabulary
 
 #: The answer head's classes for IQA: yes/no questions and counts 0..3.
@@ -36,7 +34,6 @@ class NetworkConfig:
     vocabulary_size: int
     map_channels: int  # channels of the detected-object map
     answer_head: bool  # IQA: True; VSP: False
-    feature_dim: int = 0  # length of the observation's feature vector, fed to the FC layer
     image_size: int = 64  # the image is image_size x image_size RGB
     word_dim: int = 32
     text_dim: int = 64  # question/task embedding (GRU over words)
@@ -54,15 +51,6 @@ class NetworkConfig:
         if self.image_size < 16:
             raise ValueError(f"image_size must be at least 16 pixels, got {self.image_size}")
 
-    def mismatch(self, env: LearningEnv) -> str | None:
-        """What an environment offers differently from what this network reads, or None."""
-        offered = (tuple(env.actions), env.map_channels, env.feature_dim)
-        expected = (self.actions, self.map_channels, self.feature_dim)
-        if offered == expected:
-            return None
-        return (f"actions {list(offered[0])}, {offered[1]} map channels and {offered[2]} features, where the "
-                f"network has actions {list(expected[0])}, {expected[1]} map channels and {expected[2]} features")
-
     def to_dict(self) -> dict:
         return asdict(self)
 
@@ -79,7 +67,6 @@ class Inputs(NamedTuple):
     tokens: torch.Tensor  # (B, L) int64, padded with 0
     token_counts: torch.Tensor  # (B,) int64, >= 1
     image: torch.Tensor  # (B, 3, S, S) float in [0, 1]
-    features: torch.Tensor  # (B, F) float
 
 
 class Outputs(NamedTuple):
@@ -98,7 +85,6 @@ def observation_inputs(observation: MetaObservation, vocabulary: Vocabulary, dev
         tokens=tokens.to(device),
         token_counts=torch.tensor([tokens.shape[1]], dtype=torch.int64),
         image=(image.float() / 255.0).to(device),
-        features=torch.as_tensor(np.asarray(observation.features, dtype=np.float32)).unsqueeze(0).to(device),
     )
 
 
@@ -131,7 +117,7 @@ class MetaControllerNetwork(nn.Module):
         )
         self.image_gru = nn.GRUCell(image_features + c.text_dim, c.image_gru_dim)
 
-        self.fc = nn.Linear(c.map_conv_channels[-1] + c.image_gru_dim + c.text_dim + c.feature_dim, c.hidden_dim)
+        self.fc = nn.Linear(c.map_conv_channels[-1] + c.image_gru_dim + c.text_dim, c.hidden_dim)
         self.policy_head = nn.Linear(c.hidden_dim, len(c.actions))
         self.value_head = nn.Linear(c.hidden_dim, 1)
         self.answer_head = nn.Linear(c.hidden_dim, len(ANSWERS)) if c.answer_head else None
@@ -159,7 +145,7 @@ class MetaControllerNetwork(nn.Module):
         attended = (conditioned.flatten(2) * weights[:, None, :]).sum(dim=2)
         hidden = self.image_gru(attended, hidden)
 
-        features = F.elu(self.fc(torch.cat([map_vector, hidden, text, inputs.features], dim=1)))
+        features = F.elu(self.fc(torch.cat([map_vector, hidden, text], dim=1)))
         return Outputs(
             policy_logits=self.policy_head(features),
             value=self.value_head(features).squeeze(1),

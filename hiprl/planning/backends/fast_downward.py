@@ -102,13 +102,12 @@ def _failure(stage: str, outcome: ProcessOutcome, timeout: float) -> PlanResult 
                                                 f"{_error_line(outcome.output)}")
 
 
-_NOT_A_MESSAGE = re.compile(r"^(Peak memory|Usage error occurred|Traceback|\[t=|Remaining time|Search stopped)")
-
-
 def _error_line(output: str) -> str:
-    """The planner's own error message: its last line that is not bookkeeping."""
-    lines = [line for line in output.splitlines() if line.strip() and not line.startswith(" ")]
-    return last_line("\n".join(line for line in lines if not _NOT_A_MESSAGE.match(line)), "no output")
+    """The planner's own error message: the most telling line of its output."""
+    for line in output.splitlines():
+        if re.search(r"error|exception|invalid|undefined|unknown|could not", line, re.IGNORECASE):
+            return line.strip()
+    return last_line(output, "no output")
 
 
 _COST = re.compile(r";\s*cost\s*=\s*(\d+)")
