@@ -15,7 +15,7 @@ import sys
 import time
 from collections import OrderedDict
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import asdict
+from dataclasses import fields, replace
 from pathlib import Path
 from typing import Any
 
@@ -24,6 +24,7 @@ from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
 from hiprl.runner.build import build, build_agent
+from hiprl.tasks.metrics import EpisodeRecord, summarize
 
 SIMULATORS_KEPT = 5  # rooms whose simulator a worker keeps built (the unseen split has 5)
 
@@ -50,6 +51,7 @@ class EpisodeWorker:
         return self._simulators[scene]
 
     def run(self, episode: Any) -> dict[str, Any]:
+        """episodes.jsonl's object for one episode: the task's record, l_i and the baseline's success."""
         started = time.perf_counter()
         simulator = self.simulator(episode.scene)
         outcome = self.agent.run_episode(simulator, self.task, episode)
@@ -57,11 +59,12 @@ class EpisodeWorker:
         reference = outcome if self.reference is self.agent else self.reference.run_episode(simulator, self.task, episode)
         baseline = self.baseline.run_episode(simulator, self.task, episode)
         baseline_record = self.task.score(episode, baseline, simulator.metadata())
-        result = asdict(record)
-        result["shortest_path_length"] = reference.length
-        result["baseline_success"] = baseline_record.success
-        result["seconds"] = round(time.perf_counter() - started, 3)
-        return result
+        return {
+            **replace(record, shortest_path_length=reference.length).to_dict(),
+            "status": outcome.status,
+            "baseline_success": baseline_record.success,
+            "seconds": round(time.perf_counter() - started, 3),
+        }
 
 
 _worker: EpisodeWorker | None = None
@@ -120,7 +123,6 @@ def format_table(metrics: dict[str, Any]) -> str:
 
 def evaluate(cfg: DictConfig) -> dict[str, Any]:
     """Evaluate `cfg.controller` on `cfg.split`; writes metrics.json and episodes.jsonl."""
-    from hiprl.tasks.metrics import summarize  # noqa: PLC0415 (keeps `--help` fast)
 
     out_dir = Path(HydraConfig.get().runtime.output_dir)
     choices = HydraConfig.get().runtime.choices
@@ -131,18 +133,21 @@ def evaluate(cfg: DictConfig) -> dict[str, Any]:
     started = time.perf_counter()
     results = run_episodes(cfg, list(episodes))
     seconds = time.perf_counter() - started
+    record_keys = {f.name for f in fields(EpisodeRecord)}
+    records = [EpisodeRecord(**{k: v for k, v in result.items() if k in record_keys}) for result in results]
+    baseline_accuracy = sum(result["baseline_success"] for result in results) / len(results)
     with open(out_dir / "episodes.jsonl", "w") as stream:
         for result in results:
             stream.write(json.dumps(result) + "\n")
     metrics = {
-        "task": cfg.task.name,
+        "task": choices.get("task"),
         "controller": choices.get("controller"),
         "perception": choices.get("perception"),
         "navigation": choices.get("navigation"),
         "planner": choices.get("planner"),
         "split": str(cfg.split.value if hasattr(cfg.split, "value") else cfg.split),
         "seed": cfg.seed,
-        **summarize(results, task=cfg.task.name),
+        **summarize(records, task=task.name, baseline_accuracy=baseline_accuracy),
         "seconds": round(seconds, 2),
         "episodes_per_second": len(results) / seconds if seconds > 0 else 0.0,
     }

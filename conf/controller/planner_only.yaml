@@ -1,0 +1,7 @@
+# Planner Only: the Plan/Act/Observe/Replan loop without hierarchy; while the
+# first plan is empty it turns, as the paper's baseline does.
+_target_: hiprl.controllers.agents.PlannerOnlyAgent
+max_steps: 1000          # primitive actions an episode may take
+planner_timeout: 10.0    # seconds for one planner call; a timeout is a status, not a crash
+merge_iou: 0.3           # 3D IoU above which a detection merges with a known one
+replan_every_step: false
