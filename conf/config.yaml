@@ -8,7 +8,7 @@ defaults:
   - perception: gt
   - navigation: mapped
   - planner: fast_downward
-  - controller: hiprl
+  - controller: planner_only
   - mode: eval
   - logger: none
   - controller@eval.reference: oracle

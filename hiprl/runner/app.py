@@ -67,7 +67,7 @@ def _job_overrides(overrides: list[str], multirun: bool) -> list[list[str]]:
 def check_command_line(argv: list[str]) -> None:
     """Compose and validate every job of `argv`; raises HiprlError with a one-line message."""
     args = get_args_parser().parse_intermixed_args(argv)
-    if args.help or args.hydra_help or args.info or args.shell_completion or args.version:
+    if args.help or args.hydra_help or args.info or args.shell_completion:
         return
     register_configs()
     GlobalHydra.instance().clear()

@@ -115,13 +115,11 @@ def validate_component(where: str, node: Any) -> None:
 
 def validate_config(cfg: DictConfig) -> None:
     """Validate a composed hiprl config; raises ConfigError with a one-line message."""
-    for group in COMPONENT_GROUPS:
-        if group == "mode" and "_target_" not in cfg.mode:
-            raise ConfigError("mode: expected a _target_ naming the run function")
-        validate_component(group, cfg[group])
-    validate_component("eval.reference", cfg.eval.reference)
-    validate_component("eval.baseline", cfg.eval.baseline)
     if cfg.eval.episodes < 1:
         raise ConfigError(f"eval.episodes={cfg.eval.episodes}: must be at least 1")
     if cfg.eval.workers < 1:
         raise ConfigError(f"eval.workers={cfg.eval.workers}: must be at least 1")
+    for group in COMPONENT_GROUPS:
+        validate_component(group, cfg[group])
+    validate_component("eval.reference", cfg.eval.reference)
+    validate_component("eval.baseline", cfg.eval.baseline)
