@@ -9,7 +9,9 @@ and the number of primitive actions it took. Scoring is the task's business.
   matters is in view yet) it turns, running the detector at every stop.
 - OracleAgent: "Planner With Global Information": GT detections, GT
   navigation, and every receptacle of the room known from the start; its
-  path length is the episode's shortest-path estimate l_i for SPL.
+  path length is the episode's shortest-path estimate l_i for SPL. For VSP,
+  when the object is not in view it first searches for it (the existence
+  goal), since a plan can only move objects it knows of.
 - RandomAgent: random navigation steps and a random answer, for smoke tests.
 """
 
@@ -74,7 +76,8 @@ class _Episode:
         view = self.knowledge.view
         frame = view.space.frame
         self.goal = goal_of(episode)
-        self.knowledge.claim_goal().set(self.goal)
+        self.goal_writer = self.knowledge.claim_goal()
+        self.goal_writer.set(self.goal)
         self.navigator = Navigator(view, self.knowledge.claim_space(), self.actor, navigation, sim.intrinsics,
                                    true_grid=None if navigation.mapped else frame.grid_of_cells(layout.floor))
         fusion = DetectionFusion(view, self.knowledge.claim_detections(), merge_iou=merge_iou,
@@ -158,7 +161,15 @@ class OracleAgent(_PlanningAgent):
         run = self._episode(sim, episode, GroundTruthDetector(), NavigationConfig(mode="gt"),
                             receptacles_known=True)
         run.observer.look()
-        return run.outcome(run.plan().status, started)
+        result = run.plan()
+        if result.status == "impossible" and run.goal.template == "vsp":
+            # The object is hidden: search for it as an existence question would, then do the task.
+            run.goal_writer.set(Goal("iqa_existence", run.goal.object_class))
+            result = run.plan()
+            run.goal_writer.set(run.goal)
+            if result.status == "goal_reached":
+                result = run.plan()
+        return run.outcome(result.status, started)
 
 
 @dataclass

@@ -1,0 +1,129 @@
+"""The agents' logic on a stand-in simulator (tests/controllers/fake_kitchen.py):
+a real room's layout as boxes, ray-cast masks and depth, AI2-THOR's rules."""
+
+from dataclasses import dataclass
+
+import pytest
+
+from fake_kitchen import FakeKitchen
+from hiprl.controllers import NavigationConfig, OracleAgent, PlannerOnlyAgent
+from hiprl.sim.layout import load_layout
+from hiprl.sim.types import AgentPose
+
+SCENE = "FloorPlan1"
+
+
+@dataclass(frozen=True)
+class Question:
+    scene: str
+    seed: int
+    question: str
+    type: str
+    object: str
+    container: str | None
+    answer: object
+
+
+@dataclass(frozen=True)
+class Task:
+    scene: str
+    seed: int
+    task: str
+    object: str
+    target: str
+
+
+def receptacle(iquad_type: str, index: int = 0):
+    return [r for r in load_layout(SCENE).receptacles if r.iquad_type == iquad_type and r.capacity > 0][index]
+
+
+CABINET = receptacle("Cabinet")
+COUNTER = receptacle("TableTop")
+SINK = receptacle("Sink")
+START = CABINET.opening_pose  # facing the cabinet: Planner Only knows only what it has seen
+
+
+def kitchen(**contents) -> FakeKitchen:
+    return FakeKitchen(SCENE, contents={k.replace("_", "|"): v for k, v in contents.items()}, start=START)
+
+
+@pytest.fixture(scope="module")
+def mug_in_cabinet():
+    sim = kitchen(Mug_1=CABINET.object_id)
+    question = Question(SCENE, 0, "Is there a mug in the room?", "existence", "Mug", None, True)
+    return sim, question, {name: agent.run_episode(sim, None, question) for name, agent in AGENTS.items()}
+
+
+AGENTS = {
+    "oracle": OracleAgent(),
+    "planner_only_gt": PlannerOnlyAgent(navigation=NavigationConfig(mode="gt")),
+}
+
+
+def test_the_mug_hidden_in_a_closed_cabinet_is_found(mug_in_cabinet):
+    _, _, outcomes = mug_in_cabinet
+    for name, outcome in outcomes.items():
+        assert outcome.answer is True, name
+        assert outcome.status == "goal_reached"
+        assert any("openobject" in a for entry in outcome.trace for a in entry["actions"])
+        mug = [o for o in outcome.knowledge.objects() if o.object_class == "Mug"]
+        assert len(mug) == 1
+        assert outcome.knowledge.receptacle(mug[0].container).record.instance_id == CABINET.object_id
+
+
+def test_oracle_is_no_longer_than_planner_only_when_nothing_needs_searching():
+    apple_counter = receptacle("TableTop", 1)
+    sim = kitchen(Apple_1=apple_counter.object_id)
+    sim.start = apple_counter.opening_pose
+    task = Task(SCENE, 0, "Put an apple in the sink.", "Apple", "Sink")
+    lengths = {name: agent.run_episode(sim, None, task).length for name, agent in AGENTS.items()}
+    assert lengths["oracle"] <= lengths["planner_only_gt"]
+    # Not so when something must be searched for: facing the right cabinet, Planner Only opens it
+    # at once, while the oracle plans a search of every receptacle it knows and meets this one
+    # wherever its plan puts it. l_i is an estimate, as in the paper (its 88.7 exceeds Planner
+    # Only's 57.0 with GT navigation).
+
+
+def test_no_is_answered_after_every_capable_receptacle_was_checked():
+    sim = kitchen(Apple_1=COUNTER.object_id)
+    question = Question(SCENE, 0, "Is there a mug in the room?", "existence", "Mug", None, False)
+    outcome = OracleAgent().run_episode(sim, None, question)
+    assert outcome.answer is False and outcome.status == "goal_reached"
+    from hiprl.ontology import can_contain
+    capable = [r for r in outcome.knowledge.receptacles() if can_contain(r.receptacle_class, "Mug")]
+    assert capable and all(r.status.checked or r.status.unreachable for r in capable)
+    assert not any(r.status.opened for r in outcome.knowledge.receptacles())
+    assert not sim.opened  # everything closed again
+
+
+def test_counting_gets_the_count():
+    others = [receptacle("Cabinet", 1), receptacle("TableTop", 1)]
+    sim = kitchen(Bowl_1=CABINET.object_id, Bowl_2=others[0].object_id, Bowl_3=others[1].object_id)
+    question = Question(SCENE, 0, "How many bowls are in the room?", "counting", "Bowl", None, 3)
+    assert OracleAgent().run_episode(sim, None, question).answer == 3
+
+
+def test_vsp_ends_with_the_object_in_the_target_and_everything_closed():
+    sim = kitchen(Bowl_1=receptacle("Cabinet", 2).object_id)
+    fridge = receptacle("Fridge")
+    task = Task(SCENE, 0, "Put a bowl in the fridge.", "Bowl", "Fridge")
+    outcome = OracleAgent().run_episode(sim, None, task)
+    assert outcome.status == "goal_reached", outcome.trace
+    assert sim.where["Bowl|1"] == fridge.object_id and sim.held is None
+    assert not sim.opened
+
+
+def test_a_planner_timeout_is_an_outcome_not_a_crash():
+    sim = kitchen(Mug_1=CABINET.object_id)
+    question = Question(SCENE, 0, "Is there a mug in the room?", "existence", "Mug", None, True)
+    outcome = OracleAgent(planner_timeout=1e-3).run_episode(sim, None, question)
+    assert outcome.status == "planner_failed"
+    assert "timeout" in outcome.trace[-1]["message"]
+    assert outcome.answer in (True, False)
+
+
+def test_the_step_budget_ends_an_episode():
+    sim = kitchen()
+    question = Question(SCENE, 0, "Is there a mug in the room?", "existence", "Mug", None, False)
+    outcome = OracleAgent(max_steps=15).run_episode(sim, None, question)
+    assert outcome.status == "budget_exhausted" and outcome.length == 15 == sim.steps
