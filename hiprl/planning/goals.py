@@ -69,7 +69,8 @@ class GoalTemplate:
                                  f"(known: {', '.join(PLACEHOLDERS)})")
             if value not in allowed:
                 raise ValueError(f"{self.source}: {key}={value!r} is not one of {', '.join(allowed)}")
-        return _PLACEHOLDER.sub(lambda m: type_constant(bindings[m.group(1)]), self.text)
+        code = "\n".join(line.split(";", 1)[0].rstrip() for line in self.text.splitlines())
+        return _PLACEHOLDER.sub(lambda m: type_constant(bindings[m.group(1)]), code).strip()
 
 
 def available_goals() -> tuple[str, ...]:

@@ -23,6 +23,8 @@ What cannot be read fails with a `PddlError` naming file, line and construct.
 
 from __future__ import annotations
 
+import functools
+import re
 from pathlib import Path
 
 from hiprl.planning.sexpr import Atom, PddlError, SExpr, SList, parse, to_text
@@ -86,6 +88,7 @@ def domain_name(domain_text: str, source: str = "<domain>") -> str:
     return _header(parse(domain_text, source), "domain", source)
 
 
+@functools.lru_cache(maxsize=32)
 def normalise_domain(text: str, source: str = "<domain>") -> str:
     root = parse(text, source)
     name = _header(root, "domain", source)
@@ -106,6 +109,8 @@ def normalise_domain(text: str, source: str = "<domain>") -> str:
 
 
 def normalise_problem(text: str, source: str = "<problem>") -> str:
+    if _already_normal(text):
+        return text.lower()
     root = parse(text, source)
     name = _header(root, "problem", source)
     sections, _ = _split_sections(root[2:], _PROBLEM_SECTIONS, (), source)
@@ -125,6 +130,21 @@ def normalise_problem(text: str, source: str = "<problem>") -> str:
         init.append(SList([Atom("=", 0), SList([Atom(COST_FUNCTION, 0)]), Atom("0", 0)]))
     ordered = [sections[key] for key in _PROBLEM_SECTIONS if key in sections]
     return _render(SList([Atom("define", 0), SList([Atom("problem", 0), Atom(name, 0)])]), ordered)
+
+
+_OTHER_COST_SPELLING = re.compile(r"\btotal_?cost\b", re.IGNORECASE)
+
+
+def _already_normal(text: str) -> bool:
+    """Whether a problem needs nothing but lower-casing: balanced, sections in order, standard
+    cost function, metric and cost initialised. Checked with string searches only, so that
+    problems written fresh at every replanning step (by hiprl's writer) cost nothing to normalise."""
+    lowered = text.lower()
+    if ";" in lowered or text.count("(") != text.count(")") or _OTHER_COST_SPELLING.search(lowered):
+        return False
+    starts = [lowered.find(f"({key}") for key in (":domain", ":objects", ":init", ":goal", ":metric")]
+    return (min(starts) >= 0 and starts == sorted(starts) and "(:requirements" not in lowered
+            and "(= (total-cost) 0)" in lowered)
 
 
 def _render(header: SList, blocks: list[SList]) -> str:

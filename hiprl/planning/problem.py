@@ -7,6 +7,9 @@ writer gives every location, receptacle and object a legal name ("+" -> "p",
 returns the mapping with the text, so that plan steps can be resolved back to
 the objects they act on (`PlanningProblem.resolve`).
 
+The text is lower case and in the section order the planners want, so
+normalising it is a no-op (see pddl.normalise_problem's fast path).
+
 Only the locations something can happen at are written (the agent's, and
 those of receptacles and known objects): the planner grounds one GotoLocation
 per ordered pair, so every extra location costs grounding time for nothing.
@@ -143,25 +146,25 @@ def build_problem(state: PlanningState, goal: GoalTemplate | str, *, domain_name
         _typed(map(type_constant, IQUAD_RECEPTACLE_CLASSES), "rtype"),
         _typed(map(type_constant, SMALL_OBJECT_CLASSES), "otype"),
     ]
-    init = [f"(atLocation {AGENT} {loc[state.agent_location]})"]
+    init = [f"(atlocation {AGENT} {loc[state.agent_location]})"]
     if state.held is not None:
-        init += [f"(holds {AGENT} {obj[state.held]})", f"(holdsAny {AGENT})"]
+        init += [f"(holds {AGENT} {obj[state.held]})", f"(holdsany {AGENT})"]
     for r in state.receptacles:
         name = rec[r.id]
-        init.append(f"(receptacleAtLocation {name} {loc[r.location]})")
-        init.append(f"(receptacleType {name} {type_constant(r.receptacle_class)})")
+        init.append(f"(receptacleatlocation {name} {loc[r.location]})")
+        init.append(f"(receptacletype {name} {type_constant(r.receptacle_class)})")
         init += [f"({fact} {name})" for fact, holds in
                  (("openable", r.is_openable), ("opened", r.opened), ("checked", r.checked), ("full", r.full))
                  if holds]
     receptacle_location = {r.id: r.location for r in state.receptacles}
     for o in state.objects:
-        init.append(f"(objectType {obj[o.id]} {type_constant(o.object_class)})")
+        init.append(f"(objecttype {obj[o.id]} {type_constant(o.object_class)})")
         if o.receptacle is not None:
             where = o.location if o.location is not None else receptacle_location[o.receptacle]
-            init.append(f"(inReceptacle {obj[o.id]} {rec[o.receptacle]})")
-            init.append(f"(objectAtLocation {obj[o.id]} {loc[where]})")
+            init.append(f"(inreceptacle {obj[o.id]} {rec[o.receptacle]})")
+            init.append(f"(objectatlocation {obj[o.id]} {loc[where]})")
     for rclass, oclasses in CAN_CONTAIN.items():
-        init += [f"(canContain {type_constant(rclass)} {type_constant(oclass)})"
+        init += [f"(cancontain {type_constant(rclass)} {type_constant(oclass)})"
                  for oclass in SMALL_OBJECT_CLASSES if oclass in oclasses]
     init += [f"(= (distance {loc[a]} {loc[b]}) {state.distance(a, b)})" for a in locations for b in locations]
     init.append("(= (total-cost) 0)")
@@ -171,7 +174,7 @@ def build_problem(state: PlanningState, goal: GoalTemplate | str, *, domain_name
         f"  (:domain {domain_name})",
         "  (:objects\n" + "\n".join(f"    {line}" for line in objects if line) + ")",
         "  (:init\n" + "\n".join(f"    {fact}" for fact in init) + ")",
-        "  " + goal_text.strip().replace("\n", "\n  "),
+        "  " + goal_text.strip().lower().replace("\n", "\n  "),
         "  (:metric minimize (total-cost))",
         ")",
         "",

@@ -9,6 +9,7 @@ finds no plan is an outcome for the caller, never an exception.
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import resource
 import signal
@@ -16,6 +17,7 @@ import subprocess
 import time
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, replace
+from pathlib import Path
 from typing import Sequence
 
 from hiprl.planning.pddl import normalise_domain, normalise_problem
@@ -70,6 +72,14 @@ def _kill_group(process: subprocess.Popen) -> None:
         pass
 
 
+def package_dir(package: str) -> Path:
+    """Where an installed package lives, without importing it."""
+    spec = importlib.util.find_spec(package)
+    if spec is None or not spec.origin:
+        return Path(f"<{package} is not installed>")
+    return Path(spec.origin).parent
+
+
 def last_line(text: str, default: str = "") -> str:
     lines = [line.strip() for line in text.splitlines() if line.strip()]
     return lines[-1] if lines else default
@@ -91,7 +101,8 @@ class Planner(ABC):
         try:
             domain = normalise_domain(domain_text)
             problem = normalise_problem(problem_text)
-            result = self._solve(domain, problem, self.timeout if timeout is None else float(timeout))
+            budget = self.timeout if timeout is None else float(timeout)
+            result = self._solve(domain, problem, max(budget - (time.perf_counter() - started), 0.0))
         except PddlError as error:
             result = PlanResult(PlanStatus.ERROR, message=str(error))
         except Exception as error:  # a planner failure is an outcome for the caller, never a crash

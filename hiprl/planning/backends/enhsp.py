@@ -13,16 +13,14 @@ import shutil
 import tempfile
 from pathlib import Path
 
-from hiprl.planning.backends.base import Planner, last_line, run_process
+from hiprl.planning.backends.base import Planner, last_line, package_dir, run_process
 from hiprl.planning.result import PlanResult, PlanStatus
 
 DEFAULT_OPTIONS = "-h hadd -s gbfs"
 
 
 def enhsp_jar() -> Path:
-    import up_enhsp
-
-    return Path(up_enhsp.__file__).parent / "ENHSP" / "enhsp.jar"
+    return package_dir("up_enhsp") / "ENHSP" / "enhsp.jar"
 
 
 class EnhspPlanner(Planner):

@@ -15,7 +15,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from hiprl.planning.backends.base import Planner, ProcessOutcome, last_line, run_process
+from hiprl.planning.backends.base import Planner, ProcessOutcome, last_line, package_dir, run_process
 from hiprl.planning.result import PlanResult, PlanStatus
 
 DEFAULT_SEARCH = "lazy_greedy([ff()], preferred=[ff()])"
@@ -29,9 +29,9 @@ _SEARCH_INCOMPLETE = 12
 
 
 def downward_binary() -> Path:
-    import up_fast_downward
-
-    return Path(up_fast_downward.__file__).parent / "downward" / "builds" / "release" / "bin" / "downward"
+    """The search binary inside the up-fast-downward wheel (located without importing the package,
+    which would import all of unified-planning)."""
+    return package_dir("up_fast_downward") / "downward" / "builds" / "release" / "bin" / "downward"
 
 
 class FastDownwardPlanner(Planner):
@@ -102,12 +102,13 @@ def _failure(stage: str, outcome: ProcessOutcome, timeout: float) -> PlanResult 
                                                 f"{_error_line(outcome.output)}")
 
 
+_NOT_A_MESSAGE = re.compile(r"^(Peak memory|Usage error occurred|Traceback|\[t=|Remaining time|Search stopped)")
+
+
 def _error_line(output: str) -> str:
-    """The planner's own error message: the most telling line of its output."""
-    for line in output.splitlines():
-        if re.search(r"error|exception|invalid|undefined|unknown|could not", line, re.IGNORECASE):
-            return line.strip()
-    return last_line(output, "no output")
+    """The planner's own error message: its last line that is not bookkeeping."""
+    lines = [line for line in output.splitlines() if line.strip() and not line.startswith(" ")]
+    return last_line("\n".join(line for line in lines if not _NOT_A_MESSAGE.match(line)), "no output")
 
 
 _COST = re.compile(r";\s*cost\s*=\s*(\d+)")
