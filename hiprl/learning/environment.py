@@ -12,6 +12,8 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from hiprl.errors import ConfigError
+
 
 @dataclass
 class MetaObservation:
@@ -20,6 +22,7 @@ class MetaObservation:
     object_map: np.ndarray  # (C, H, W) float32: the top-down detected-object map
     text: str  # the question (IQA) or task (VSP); the learner encodes it with its vocabulary
     image: np.ndarray  # (S, S, 3) uint8: the current view
+    features: np.ndarray  # (F,) float32: what the controllers report (last status, the Answerer's reading, ...)
 
 
 @dataclass(frozen=True)
@@ -30,7 +33,7 @@ class RewardConfig:
 
     def __post_init__(self) -> None:
         if self.time_penalty < 0:
-            raise ValueError(f"time_penalty is a penalty: give it as a positive number, not {self.time_penalty}")
+            raise ConfigError(f"time_penalty is a penalty: give it as a positive number, not {self.time_penalty}")
 
 
 @dataclass
@@ -49,7 +52,7 @@ class EpisodeOutcome:
 class LearningEnv(Protocol):
     actions: tuple[str, ...]  # names of what `step` chooses between
     map_channels: int
-    answers: bool  # whether `step` takes an answer (IQA)
+    feature_dim: int
 
     def reset(self, episode: Any) -> MetaObservation: ...
 

@@ -6,7 +6,9 @@ Two branches, both conditioned on the question (IQA) or task (VSP) embedding:
 - image: small CNN features of the current image with the embedding tiled
   over them, a question-conditioned spatial attention, then a GRU for
   temporal context (the object map is additive and needs none).
-Both feed one fully connected layer with heads for the policy (over the
+Both feed one fully connected layer (with the question embedding and the
+controllers' report: last controller and status, the rule-based Answerer's
+reading of the map, budget used) with heads for the policy (over the
 configured actions: direct controllers, or primitive actions for Learning
 Only), the value and, for IQA, the answer.
 """
@@ -21,7 +23,8 @@ import torch
 from torch import nn
 from torch.nn import functional as F
 
-from hiprl.learning.environment import MetaObservation
+from hiprl.errors import ConfigError
+from hiprl.learning.environment import LearningEnv, MetaObservation
 from hiprl.learning.vocabulary import Vocabulary
 
 #: The answer head's classes for IQA: yes/no questions and counts 0..3.
@@ -34,6 +37,7 @@ class NetworkConfig:
     vocabulary_size: int
     map_channels: int  # channels of the detected-object map
     answer_head: bool  # IQA: True; VSP: False
+    feature_dim: int = 0  # length of the observation's feature vector, fed to the FC layer
     image_size: int = 64  # the image is image_size x image_size RGB
     word_dim: int = 32
     text_dim: int = 64  # question/task embedding (GRU over words)
@@ -45,11 +49,20 @@ class NetworkConfig:
 
     def __post_init__(self) -> None:
         if len(self.actions) < 2:
-            raise ValueError(f"the policy needs at least two actions to choose between, got {list(self.actions)}")
+            raise ConfigError(f"the policy needs at least two actions to choose between, got {list(self.actions)}")
         if len(set(self.actions)) != len(self.actions):
-            raise ValueError(f"actions repeat: {list(self.actions)}")
+            raise ConfigError(f"actions repeat: {list(self.actions)}")
         if self.image_size < 16:
-            raise ValueError(f"image_size must be at least 16 pixels, got {self.image_size}")
+            raise ConfigError(f"image_size must be at least 16 pixels, got {self.image_size}")
+
+    def mismatch(self, env: LearningEnv) -> str | None:
+        """What an environment offers differently from what this network reads, or None."""
+        offered = (tuple(env.actions), env.map_channels, env.feature_dim)
+        expected = (self.actions, self.map_channels, self.feature_dim)
+        if offered == expected:
+            return None
+        return (f"actions {list(offered[0])}, {offered[1]} map channels and {offered[2]} features, where the "
+                f"network has actions {list(expected[0])}, {expected[1]} map channels and {expected[2]} features")
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -67,6 +80,7 @@ class Inputs(NamedTuple):
     tokens: torch.Tensor  # (B, L) int64, padded with 0
     token_counts: torch.Tensor  # (B,) int64, >= 1
     image: torch.Tensor  # (B, 3, S, S) float in [0, 1]
+    features: torch.Tensor  # (B, F) float
 
 
 class Outputs(NamedTuple):
@@ -85,6 +99,7 @@ def observation_inputs(observation: MetaObservation, vocabulary: Vocabulary, dev
         tokens=tokens.to(device),
         token_counts=torch.tensor([tokens.shape[1]], dtype=torch.int64),
         image=(image.float() / 255.0).to(device),
+        features=torch.as_tensor(np.asarray(observation.features, dtype=np.float32)).unsqueeze(0).to(device),
     )
 
 
@@ -117,7 +132,7 @@ class MetaControllerNetwork(nn.Module):
         )
         self.image_gru = nn.GRUCell(image_features + c.text_dim, c.image_gru_dim)
 
-        self.fc = nn.Linear(c.map_conv_channels[-1] + c.image_gru_dim + c.text_dim, c.hidden_dim)
+        self.fc = nn.Linear(c.map_conv_channels[-1] + c.image_gru_dim + c.text_dim + c.feature_dim, c.hidden_dim)
         self.policy_head = nn.Linear(c.hidden_dim, len(c.actions))
         self.value_head = nn.Linear(c.hidden_dim, 1)
         self.answer_head = nn.Linear(c.hidden_dim, len(ANSWERS)) if c.answer_head else None
@@ -145,7 +160,7 @@ class MetaControllerNetwork(nn.Module):
         attended = (conditioned.flatten(2) * weights[:, None, :]).sum(dim=2)
         hidden = self.image_gru(attended, hidden)
 
-        features = F.elu(self.fc(torch.cat([map_vector, hidden, text], dim=1)))
+        features = F.elu(self.fc(torch.cat([map_vector, hidden, text, inputs.features], dim=1)))
         return Outputs(
             policy_logits=self.policy_head(features),
             value=self.value_head(features).squeeze(1),

@@ -21,7 +21,7 @@ IMAGE_SIZE = 16
 class BanditEnv:
     actions = ("left", "right")
     map_channels = 2
-    answers = False
+    feature_dim = 0
 
     def __init__(self, length: int = 1, rewards: RewardConfig = RewardConfig()) -> None:
         self.length, self.rewards = length, rewards
@@ -29,7 +29,8 @@ class BanditEnv:
     def _observation(self) -> MetaObservation:
         grid = np.zeros((2, 3, 3), dtype=np.float32)
         grid[self.correct[self.steps]] = 1.0
-        return MetaObservation(grid, "put a mug in the sink", np.zeros((IMAGE_SIZE, IMAGE_SIZE, 3), np.uint8))
+        return MetaObservation(grid, "put a mug in the sink", np.zeros((IMAGE_SIZE, IMAGE_SIZE, 3), np.uint8),
+                              np.zeros(0, np.float32))
 
     def reset(self, episode: int) -> MetaObservation:
         self.correct = np.random.default_rng(episode).integers(2, size=self.length + 1)

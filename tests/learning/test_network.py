@@ -19,14 +19,14 @@ CONTROLLER_SETS = [
 
 def _network(actions, answer_head: bool, map_channels: int = 25) -> MetaControllerNetwork:
     config = NetworkConfig(actions=actions, vocabulary_size=len(default_vocabulary()), map_channels=map_channels,
-                           answer_head=answer_head, image_size=32)
+                           answer_head=answer_head, image_size=32, feature_dim=5)
     return MetaControllerNetwork(config)
 
 
 def _observation(map_shape=(25, 14, 9), text="How many mugs are in the room?") -> MetaObservation:
     rng = np.random.default_rng(0)
     return MetaObservation(rng.random(map_shape, dtype=np.float32), text,
-                           rng.integers(0, 256, (32, 32, 3), dtype=np.uint8))
+                           rng.integers(0, 256, (32, 32, 3), dtype=np.uint8), rng.random(5, dtype=np.float32))
 
 
 @pytest.mark.parametrize("actions", CONTROLLER_SETS)

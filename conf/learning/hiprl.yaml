@@ -1,0 +1,42 @@
+# HIP-RL's Meta-Controller, trained with A3C (hiprl.learning.training.TrainingSettings).
+# Sections mirror the dataclasses: a3c -> A3CConfig, network -> NetworkConfig's sizes,
+# environment -> HierarchicalConfig (with its EpisodeConfig and RewardConfig).
+a3c:
+  total_steps: 120000      # hierarchical steps (the paper converges within 120,000)
+  workers: 2               # processes, one per CPU core; 1 trains in the main process
+  rollout_steps: 8         # n of the n-step returns
+  discount: 0.99
+  learning_rate: 1.0e-4
+  adam_betas: [0.9, 0.999]
+  adam_eps: 1.0e-8
+  entropy_coef: 0.01
+  value_coef: 0.5
+  answer_coef: 1.0         # the answer head's cross entropy, on each episode's last state (IQA)
+  max_grad_norm: 40.0
+  checkpoint_every: 200    # hierarchical steps between checkpoints
+  log_every: 20            # episodes per learning-curve row
+  seed: 0
+  device: cpu              # cpu, cuda or auto
+  progress: true
+network:
+  word_dim: 32
+  text_dim: 64             # question / task embedding (GRU over words)
+  map_conv_channels: [32, 32, 64]
+  image_conv_channels: [16, 32, 32]
+  attention_dim: 32
+  image_gru_dim: 64
+  hidden_dim: 128
+environment:
+  controllers: [planner, explorer, scanner, stopper]   # drop one for an ablation
+  max_hierarchical_steps: 40
+  episode:
+    max_steps: 1000        # primitive actions per episode
+    image_size: 64
+    merge_iou: 0.3
+    planner_timeout: 10.0
+    replan_every_step: false
+    rewards:
+      success: 1.0
+      failure: -1.0
+      time_penalty: 0.02   # per hierarchical step
+episodes: 2000             # training episodes the workers cycle through

@@ -1,0 +1,105 @@
+"""The learned agents the runner evaluates: HIP-RL (`controller=hiprl`) and Learning Only
+(`controller=learning_only`), each acting from a trained checkpoint.
+
+Both have the runner's agent interface, `run_episode(sim, task, episode) ->
+EpisodeOutcome`. Without a `checkpoint` they use the one shipped for the task
+(`hiprl/learning/checkpoints/<controller>_<task>.pt`).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from hiprl.controllers.agents import EpisodeOutcome
+from hiprl.controllers.navigator import NavigationConfig
+from hiprl.learning.environment import RewardConfig
+from hiprl.learning.hierarchical_env import HierarchicalConfig, HierarchicalEnv
+from hiprl.learning.kitchen_env import EpisodeConfig, answer_value
+from hiprl.learning.learning_only import LearningOnlyConfig, LearningOnlyEnv
+from hiprl.learning.network import ANSWERS
+from hiprl.learning.policy import Policy, load_policy, run_episode
+from hiprl.perception import Detector, GroundTruthDetector
+from hiprl.planning import Planner, get_planner
+
+CHECKPOINTS_DIR = Path(__file__).resolve().parent / "checkpoints"
+
+
+def shipped_checkpoint(kind: str, task: str) -> Path:
+    return CHECKPOINTS_DIR / f"{kind}_{task}.pt"
+
+
+@dataclass
+class _LearnedAgent:
+    checkpoint: str | None = None  # None: the checkpoint shipped for the task
+    task: str | None = None  # "iqa" or "vsp": load (and check) the checkpoint when built
+    perception: Detector = field(default_factory=GroundTruthDetector)
+    navigation: NavigationConfig = field(default_factory=NavigationConfig)
+    planner: Planner | str = "fast_downward"
+    max_steps: int = 1000
+    image_size: int = 64
+    planner_timeout: float = 10.0
+    merge_iou: float = 0.3
+    replan_every_step: bool = False
+    greedy: bool = True  # most probable action (reproducible); False samples, seeded per episode
+    kind = ""
+
+    def __post_init__(self) -> None:
+        if isinstance(self.planner, str):
+            self.planner = get_planner(self.planner)
+        self._policies: dict[str, Policy] = {}
+        if self.task is not None:
+            self.policy(self.task)
+
+    def policy(self, task: str) -> Policy:
+        if task not in self._policies:
+            path = self.checkpoint or shipped_checkpoint(self.kind, task)
+            self._policies[task] = load_policy(path, task=task, kind=self.kind, greedy=self.greedy)
+        return self._policies[task]
+
+    def episode_config(self) -> EpisodeConfig:
+        return EpisodeConfig(max_steps=self.max_steps, image_size=self.image_size, rewards=RewardConfig(),
+                             merge_iou=self.merge_iou, planner_timeout=self.planner_timeout,
+                             replan_every_step=self.replan_every_step)
+
+    def environment(self, sim: Any, policy: Policy) -> Any:
+        raise NotImplementedError
+
+    def run_episode(self, sim: Any, task: Any, episode: Any) -> EpisodeOutcome:
+        started = time.perf_counter()
+        policy = self.policy(task.name)
+        policy.seed = episode.seed
+        env = self.environment(sim, policy)
+        outcome = run_episode(env, policy, episode)
+        answer = answer_value(ANSWERS.index(outcome.answer)) if outcome.answer is not None else None
+        seconds = {k: round(v, 4) for k, v in env.run.actor.seconds.items()}
+        seconds["total"] = round(time.perf_counter() - started, 4)
+        return EpisodeOutcome(answer, outcome.primitive_steps, outcome.ended_by, outcome.details["trace"], seconds,
+                              env.run.knowledge.view)
+
+
+@dataclass
+class HiprlAgent(_LearnedAgent):
+    """HIP-RL: the trained Meta-Controller choosing among the direct controllers."""
+
+    max_hierarchical_steps: int = 40
+    kind = "hiprl"
+
+    def environment(self, sim: Any, policy: Policy) -> HierarchicalEnv:
+        config = HierarchicalConfig(controllers=policy.actions, max_hierarchical_steps=self.max_hierarchical_steps,
+                                    episode=self.episode_config())
+        return HierarchicalEnv(lambda scene: sim, self.perception, self.navigation, self.planner, config)
+
+
+@dataclass
+class LearningOnlyAgent(_LearnedAgent):
+    """Learning Only: the same network trained over primitive actions."""
+
+    max_steps: int = 500
+    kind = "learning_only"
+
+    def environment(self, sim: Any, policy: Policy) -> LearningOnlyEnv:
+        return LearningOnlyEnv(lambda scene: sim, self.perception, self.navigation, self.planner,
+                               LearningOnlyConfig(episode=self.episode_config()))

@@ -1,0 +1,190 @@
+"""What HIP-RL's hierarchical environment and Learning Only's primitive one share:
+an episode of the kitchen wired to the knowledge state and the direct
+controllers, the network's view of it, how an episode is judged, and the
+factory that builds environments in training workers and deals out episodes.
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from PIL import Image
+
+from hiprl.controllers.agents import _Episode
+from hiprl.controllers.answerer import answer as rule_based_answer
+from hiprl.controllers.navigator import NavigationConfig
+from hiprl.errors import ConfigError
+from hiprl.knowledge import FREE, OBJECT_MAP_CLASSES, object_map
+from hiprl.learning.environment import EpisodeOutcome, MetaObservation, RewardConfig
+from hiprl.learning.network import ANSWERS
+from hiprl.perception import Detector
+from hiprl.planning import DOMAIN_PATH, Planner, load_domain
+
+#: Channels added to the knowledge state's object map: known free space, cells seen
+#: at a detection, cells stood on, the agent's cell.
+EXTRA_CHANNELS: tuple[str, ...] = ("free", "seen", "visited", "agent")
+MAP_CHANNELS = len(OBJECT_MAP_CLASSES) + len(EXTRA_CHANNELS)
+SIMULATORS_KEPT = 5  # rooms whose simulator a training environment keeps built
+
+
+def answer_index(value: bool | int) -> int:
+    """The answer head's class of an IQA answer (bool for yes/no, 0..3 for counts)."""
+    if isinstance(value, bool):  # before int: a bool is an int
+        return ANSWERS.index("yes" if value else "no")
+    return ANSWERS.index(str(int(value)))
+
+
+def answer_value(index: int) -> bool | int:
+    """The IQA answer of an answer-head class."""
+    name = ANSWERS[index]
+    return name == "yes" if name in ("yes", "no") else int(name)
+
+
+@dataclass(frozen=True)
+class EpisodeConfig:
+    """Settings both environments share."""
+
+    max_steps: int = 1000  # primitive actions per episode
+    image_size: int = 64
+    rewards: RewardConfig = field(default_factory=RewardConfig)
+    merge_iou: float = 0.3  # the detector's 3D IoU for merging detections
+    planner_timeout: float = 10.0
+    replan_every_step: bool = False
+
+    def __post_init__(self) -> None:
+        for name in ("max_steps", "image_size"):
+            if getattr(self, name) < 1:
+                raise ConfigError(f"{name}={getattr(self, name)}: must be at least 1")
+
+
+class KitchenEpisodeEnv:
+    """The part of an environment that runs a kitchen episode and shows it to the network.
+
+    `simulator_for(scene)` gives a room's simulator (training keeps one per room; evaluation
+    hands in the runner's). Episodes are the tasks package's IQA or VSP episodes.
+    """
+
+    map_channels = MAP_CHANNELS
+
+    def __init__(self, simulator_for: Callable[[str], Any], detector: Detector, navigation: NavigationConfig,
+                 planner: Planner, config: EpisodeConfig) -> None:
+        self.simulator_for, self.detector, self.navigation, self.planner = simulator_for, detector, navigation, planner
+        self.config = config
+        self.domain_text = load_domain(DOMAIN_PATH)
+        self.run: _Episode | None = None
+
+    def start(self, episode: Any) -> None:
+        """A fresh episode: simulator reset to its seed, empty knowledge, the first view detected."""
+        self.episode = episode
+        self.sim = self.simulator_for(episode.scene)
+        c = self.config
+        self.run = _Episode(self.sim, episode, self.detector, self.navigation, self.planner, self.domain_text,
+                            c.max_steps, c.planner_timeout, c.merge_iou, c.replan_every_step, receptacles_known=False)
+        self.run.observer.look()  # the detector sees the first view, as Planner Only's does
+
+    @property
+    def is_iqa(self) -> bool:
+        return hasattr(self.episode, "question")
+
+    @property
+    def text(self) -> str:
+        return self.episode.question if self.is_iqa else self.episode.task
+
+    def observation(self, features: np.ndarray) -> MetaObservation:
+        return MetaObservation(self.object_map(), self.text, self.image(), features)
+
+    def object_map(self) -> np.ndarray:
+        view = self.run.knowledge.view
+        space = view.space
+        extra = np.zeros((len(EXTRA_CHANNELS),) + space.frame.shape, dtype=np.float32)
+        extra[0] = space.cells == FREE
+        extra[1] = space.seen
+        for pose in space.visited:
+            if space.frame.contains(pose.cell):
+                extra[2][space.frame.index(pose.cell)] = 1.0
+        here = self.run.actor.pose.cell
+        if space.frame.contains(here):
+            extra[3][space.frame.index(here)] = 1.0
+        return np.concatenate([object_map(view), extra])
+
+    def image(self) -> np.ndarray:
+        rgb = self.run.actor.observe(("rgb",)).rgb
+        size = self.config.image_size
+        if rgb.shape[:2] != (size, size):
+            rgb = np.asarray(Image.fromarray(rgb).resize((size, size), Image.BILINEAR))
+        return rgb
+
+    def answerer_reading(self) -> np.ndarray:
+        """One-hot of the rule-based Answerer's answer from the knowledge state (zeros for VSP):
+        the detector's tally that the paper hands its Stopper."""
+        reading = np.zeros(len(ANSWERS), dtype=np.float32)
+        answered = rule_based_answer(self.run.knowledge.view, self.run.goal)
+        if answered is not None:
+            reading[answer_index(answered)] = 1.0
+        return reading
+
+    def judge(self, answer: int | None, learner_steps: int, ended_by: str) -> EpisodeOutcome:
+        """IQA: the answer given is the true one; VSP: the task's goal holds in the true scene."""
+        common = dict(primitive_steps=self.run.actor.steps, learner_steps=learner_steps, ended_by=ended_by,
+                      details={"trace": list(self.run.trace)})
+        if self.is_iqa:
+            truth = answer_index(self.episode.answer)
+            return EpisodeOutcome(success=answer == truth, answer=ANSWERS[answer] if answer is not None else None,
+                                  true_answer=truth, **common)
+        from hiprl.tasks.vsp import vsp_success  # noqa: PLC0415 (tasks loads the spawner; only VSP needs it)
+
+        return EpisodeOutcome(success=vsp_success(self.episode, self.sim.metadata()), **common)
+
+    def final_reward(self, outcome: EpisodeOutcome) -> float:
+        rewards = self.config.rewards
+        return rewards.success if outcome.success else rewards.failure
+
+
+@dataclass(frozen=True)
+class KitchenFactory:
+    """Builds kitchen environments in training workers and deals out training episodes.
+
+    Everything here pickles (workers are separate processes): `make_env(simulator_for)`
+    builds one environment around a room-to-simulator function, `make_simulator(scene)`
+    a room's simulator, `episodes(count, seed)` the training episodes (deterministic).
+    Worker w's i-th episode is entry (i * workers + w) mod `episode_count`.
+    """
+
+    make_env_around: Callable[[Callable[[str], Any]], Any]
+    make_simulator: Callable[[str], Any]
+    episodes: Callable[[int, int], list]
+    workers: int
+    episode_count: int = 2000
+    seed: int = 0
+
+    def make_env(self, worker: int) -> Any:
+        simulators: OrderedDict[str, Any] = OrderedDict()
+
+        def simulator_for(scene: str) -> Any:
+            if scene in simulators:
+                simulators.move_to_end(scene)
+            else:
+                if len(simulators) >= SIMULATORS_KEPT:
+                    simulators.popitem(last=False)[1].close()
+                simulators[scene] = self.make_simulator(scene)
+            return simulators[scene]
+
+        return self.make_env_around(simulator_for)
+
+    def episode(self, worker: int, index: int) -> Any:
+        pool = _episode_pool(self.episodes, self.episode_count, self.seed)
+        return pool[(index * self.workers + worker) % len(pool)]
+
+
+_POOLS: dict[tuple, list] = {}
+
+
+def _episode_pool(episodes: Callable[[int, int], list], count: int, seed: int) -> list:
+    key = (episodes, count, seed)
+    if key not in _POOLS:
+        _POOLS[key] = list(episodes(count, seed))
+    return _POOLS[key]

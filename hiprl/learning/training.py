@@ -1,0 +1,174 @@
+"""`mode=train`: A3C training of HIP-RL's Meta-Controller or of Learning Only, from config.
+
+Hyperparameters live in `conf/learning/<name>.yaml` (`hiprl.yaml`,
+`learning_only.yaml`, ...), one section per dataclass: `a3c` (A3CConfig),
+`network` (NetworkConfig's sizes), `environment` (HierarchicalConfig or
+LearningOnlyConfig) and `episodes` (training episodes in the pool). Any key
+can be overridden from the command line through the mode's `a3c`, `network`
+and `environment` mappings.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import json
+import typing
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from omegaconf import OmegaConf
+
+from hiprl.controllers.navigator import NavigationConfig
+from hiprl.errors import ConfigError
+from hiprl.learning.a3c import A3CConfig, TrainingResult, train
+from hiprl.learning.curves import ExperimentLogger
+from hiprl.learning.hierarchical_env import HierarchicalConfig, HierarchicalEnv
+from hiprl.learning.kitchen_env import MAP_CHANNELS, KitchenFactory
+from hiprl.learning.learning_only import LearningOnlyConfig, LearningOnlyEnv
+from hiprl.learning.network import NetworkConfig
+from hiprl.learning.vocabulary import default_vocabulary
+from hiprl.perception import Detector
+from hiprl.planning import Planner
+from hiprl.resources import CONF_DIR
+
+LEARNING_CONF_DIR = CONF_DIR / "learning"
+KINDS: dict[str, tuple[type, type]] = {  # controller -> (environment config, environment)
+    "hiprl": (HierarchicalConfig, HierarchicalEnv),
+    "learning_only": (LearningOnlyConfig, LearningOnlyEnv),
+}
+_NETWORK_DERIVED = ("actions", "vocabulary_size", "map_channels", "answer_head", "feature_dim", "image_size")
+
+
+def from_mapping(cls: type, values: Mapping[str, Any], where: str) -> Any:
+    """A (nested, frozen) dataclass from a mapping; unknown keys are a one-line ConfigError."""
+    hints = typing.get_type_hints(cls)
+    names = {f.name for f in dataclasses.fields(cls)}
+    unknown = sorted(set(values) - names)
+    if unknown:
+        raise ConfigError(f"{where}.{unknown[0]}: unknown key (valid keys: {', '.join(sorted(names))})")
+    converted = {}
+    for name, value in values.items():
+        if dataclasses.is_dataclass(hints[name]) and isinstance(value, Mapping):
+            value = from_mapping(hints[name], value, f"{where}.{name}")
+        elif isinstance(value, list):
+            value = tuple(value)
+        converted[name] = value
+    try:
+        return cls(**converted)
+    except TypeError as error:
+        raise ConfigError(f"{where}: {error}") from None
+
+
+@dataclass(frozen=True)
+class TrainingSettings:
+    kind: str  # "hiprl" or "learning_only"
+    a3c: A3CConfig
+    network: dict[str, Any]  # NetworkConfig's sizes (what the environment does not fix)
+    environment: HierarchicalConfig | LearningOnlyConfig
+    episodes: int = 2000  # training episodes the workers cycle through
+
+    @classmethod
+    def load(cls, kind: str, name: str | None = None, overrides: Mapping[str, Any] | None = None) -> TrainingSettings:
+        """conf/learning/<name or kind>.yaml with `overrides` merged over it."""
+        if kind not in KINDS:
+            raise ConfigError(f"mode=train trains controller=hiprl or controller=learning_only, not {kind}")
+        path = LEARNING_CONF_DIR / f"{name or kind}.yaml"
+        if not path.is_file():
+            available = ", ".join(sorted(p.stem for p in LEARNING_CONF_DIR.glob("*.yaml")))
+            raise ConfigError(f"no training settings {path.name} in {LEARNING_CONF_DIR} (available: {available})")
+        merged = OmegaConf.merge(OmegaConf.load(path), OmegaConf.create(dict(overrides or {})))
+        values = OmegaConf.to_container(merged, resolve=True)
+        unknown = sorted(set(values) - {"a3c", "network", "environment", "episodes"})
+        if unknown:
+            raise ConfigError(f"{path.name}: unknown section {unknown[0]!r} (sections: a3c, network, environment, episodes)")
+        network = dict(values.get("network") or {})
+        sizes = {f.name for f in dataclasses.fields(NetworkConfig)} - set(_NETWORK_DERIVED)
+        bad = sorted(set(network) - sizes)
+        if bad:
+            raise ConfigError(f"network.{bad[0]}: unknown or derived key (network sizes: {', '.join(sorted(sizes))})")
+        return cls(
+            kind=kind,
+            a3c=from_mapping(A3CConfig, values.get("a3c") or {}, "a3c"),
+            network={k: tuple(v) if isinstance(v, list) else v for k, v in network.items()},
+            environment=from_mapping(KINDS[kind][0], values.get("environment") or {}, "environment"),
+            episodes=int(values.get("episodes", 2000)),
+        )
+
+    def network_config(self, task: str) -> NetworkConfig:
+        env = self.environment
+        actions = env.controllers if isinstance(env, HierarchicalConfig) else LearningOnlyEnv.actions
+        return NetworkConfig(actions=tuple(actions), vocabulary_size=len(default_vocabulary()),
+                             map_channels=MAP_CHANNELS, answer_head=task == "iqa", feature_dim=env.feature_dim,
+                             image_size=env.episode.image_size, **self.network)
+
+
+def _training_episodes(task: Any, count: int, seed: int) -> list:
+    return list(task.episodes("train", count=count, seed=seed))
+
+
+def train_controller(settings: TrainingSettings, task: Any, make_simulator: Callable[[str], Any],
+                     perception: Detector, navigation: NavigationConfig, planner: Planner, run_dir: str | Path,
+                     logger: ExperimentLogger | None = None, resume_from: str | Path | None = None) -> TrainingResult:
+    """Train `settings.kind` for `task` (the runner's IQATask or VSPTask) into `run_dir`.
+
+    `make_simulator(scene)` builds a room's simulator; it, the task, the detector,
+    the navigation config and the planner must pickle (workers are processes).
+    """
+    environment_type = KINDS[settings.kind][1]
+    factory = KitchenFactory(
+        make_env_around=functools.partial(environment_type, detector=perception, navigation=navigation,
+                                          planner=planner, config=settings.environment),
+        make_simulator=make_simulator,
+        episodes=functools.partial(_training_episodes, task),
+        workers=settings.a3c.workers,
+        episode_count=settings.episodes,
+        seed=settings.a3c.seed,
+    )
+    metadata = {"settings": json.loads(json.dumps(dataclasses.asdict(settings), default=str)),
+                "navigation": navigation.mode, "perception": type(perception).__name__}
+    return train(settings.network_config(task.name), default_vocabulary(), settings.a3c, factory, run_dir,
+                 task=task.name, kind=settings.kind, resume_from=resume_from, logger=logger, metadata=metadata)
+
+
+def _build_simulator(node: dict, scene: str) -> Any:
+    from hiprl.runner.build import build  # noqa: PLC0415 (the runner imports Hydra; workers need it only here)
+
+    return build(OmegaConf.create(node), scene=scene)
+
+
+def train_mode(cfg: Any, settings: str | None = None, resume: str | None = None,
+               a3c: dict | None = None, network: dict | None = None, environment: dict | None = None) -> dict:
+    """The run function of `mode=train`: trains the configured controller and writes its
+    checkpoint and learning curves into the Hydra output directory."""
+    from hydra.core.hydra_config import HydraConfig  # noqa: PLC0415
+
+    from hiprl.runner.build import build  # noqa: PLC0415
+
+    runtime = HydraConfig.get().runtime
+    run_dir = Path(runtime.output_dir)
+    kind = runtime.choices.get("controller")
+    overrides = {k: v for k, v in (("a3c", a3c), ("network", network), ("environment", environment)) if v}
+    loaded = TrainingSettings.load(kind, settings, OmegaConf.to_container(OmegaConf.create(overrides)))
+    logger = build(cfg.logger)
+    logger.start(run_dir, name=run_dir.name, config=OmegaConf.to_container(cfg, resolve=True))
+    task = build(cfg.task)
+    try:
+        result = train_controller(
+            loaded, task,
+            functools.partial(_build_simulator, OmegaConf.to_container(cfg.simulator, resolve=True)),
+            build(cfg.perception), build(cfg.navigation), build(cfg.planner), run_dir, logger, resume,
+        )
+        summary = {"kind": kind, "task": task.name,
+                   "hierarchical_steps": result.hierarchical_steps, "environment_steps": result.environment_steps,
+                   "episodes": result.episodes, "updates": result.updates,
+                   "wall_seconds": round(result.wall_seconds, 1), "checkpoint": str(result.checkpoint)}
+        (run_dir / "training.json").write_text(json.dumps(summary, indent=2) + "\n")
+        logger.summary(summary)
+    finally:
+        logger.finish()
+    print(f"trained {kind} for {result.hierarchical_steps} steps ({result.episodes} episodes, "
+          f"{result.wall_seconds:.0f} s): {result.checkpoint}")
+    return summary
