@@ -119,6 +119,8 @@ class _PlanningAgent:
             raise ValueError(f"max_steps must be positive, got {self.max_steps}")
         if self.planner_timeout <= 0:
             raise ValueError(f"planner_timeout must be positive, got {self.planner_timeout}")
+        if not 0.0 <= self.merge_iou < 1.0:
+            raise ValueError(f"merge_iou must be in [0, 1), got {self.merge_iou}")
         self.planner = _planner(self.planner)
         self._domain_text = load_domain(DOMAIN_PATH)
 

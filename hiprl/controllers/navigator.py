@@ -82,6 +82,7 @@ class Navigator:
             writer.set_cells(true_grid)
         self._fields: dict[State, np.ndarray] = {}
         self._fields_revision = -1
+        self._blocked: set[tuple[int, int]] = set()  # cells a MoveAhead into was refused
 
     @property
     def frame(self):
@@ -94,6 +95,14 @@ class Navigator:
     def traversable(self) -> np.ndarray:
         cells = self.view.space.cells
         return cells == FREE if not self.config.mapped else cells != OCCUPIED
+
+    def _traversable_to(self, pose: AgentPose) -> np.ndarray:
+        traversable = self.traversable()
+        a, b, _ = self.state_of(pose)
+        if self.config.mapped and (a, b) not in self._blocked:
+            # Depth may wrongly fill the goal's cell; only a refused step proves it blocked.
+            traversable[a, b] = True
+        return traversable
 
     # --- perception of free space -------------------------------------------------
 
@@ -136,7 +145,7 @@ class Navigator:
         goal = self.state_of(pose)
         if not self.frame.contains(pose.cell):
             return None
-        path = astar(self.traversable(), self.state_of(self.actor.pose), goal)
+        path = astar(self._traversable_to(pose), self.state_of(self.actor.pose), goal)
         if path is None:
             return None
         horizon = self.actor.pose.horizon
@@ -170,7 +179,7 @@ class Navigator:
                     break
                 if self.config.mapped:
                     self.observe(result.observation)
-                    if not self._still_passable(path[index + 1:]):
+                    if not self._still_passable(path[index + 1:], pose):
                         replan = True
                         break
             if not replan:
@@ -187,10 +196,11 @@ class Navigator:
         a, b, h = self.state_of(pose)
         da, db = AHEAD[h]
         if 0 <= a + da < self.frame.shape[0] and 0 <= b + db < self.frame.shape[1]:
+            self._blocked.add((a + da, b + db))
             self.writer.mark(np.array([a + da]), np.array([b + db]), OCCUPIED)
 
-    def _still_passable(self, remaining: list[str]) -> bool:
-        traversable = self.traversable()
+    def _still_passable(self, remaining: list[str], goal: AgentPose) -> bool:
+        traversable = self._traversable_to(goal)
         a, b, h = self.state_of(self.actor.pose)
         for action in remaining:
             if action == "MoveAhead":
