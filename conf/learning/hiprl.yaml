@@ -26,6 +26,7 @@ network:
   attention_dim: 32
   image_gru_dim: 64
   hidden_dim: 128
+  map_sum_scale: 0.02      # scales the object map's spatial sum (it grows with the room's area)
 environment:
   controllers: [planner, explorer, scanner, stopper]   # drop one for an ablation
   max_hierarchical_steps: 40

@@ -25,6 +25,7 @@ network:
   attention_dim: 32
   image_gru_dim: 64
   hidden_dim: 128
+  map_sum_scale: 0.02      # scales the object map's spatial sum (it grows with the room's area)
 environment:
   episode:
     max_steps: 500

@@ -115,7 +115,7 @@ class KitchenEpisodeEnv:
         rgb = self.run.actor.observe(("rgb",)).rgb
         size = self.config.image_size
         if rgb.shape[:2] != (size, size):
-            rgb = np.asarray(Image.fromarray(rgb).resize((size, size), Image.BILINEAR))
+            rgb = np.array(Image.fromarray(rgb).resize((size, size), Image.BILINEAR))
         return rgb
 
     def answerer_reading(self) -> np.ndarray:

@@ -46,6 +46,7 @@ class NetworkConfig:
     attention_dim: int = 32
     image_gru_dim: int = 64
     hidden_dim: int = 128
+    map_sum_scale: float = 0.02  # the map's spatial sum is scaled by this: it grows with the room's area
 
     def __post_init__(self) -> None:
         if len(self.actions) < 2:
@@ -152,7 +153,7 @@ class MetaControllerNetwork(nn.Module):
 
         object_map = inputs.object_map
         map_features = self.map_convs(torch.cat([object_map, _tile(text, object_map)], dim=1))
-        map_vector = map_features.sum(dim=(2, 3))
+        map_vector = map_features.sum(dim=(2, 3)) * self.config.map_sum_scale
 
         image_features = self.image_convs(inputs.image)
         conditioned = torch.cat([image_features, _tile(text, image_features)], dim=1)
