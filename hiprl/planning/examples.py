@@ -6,15 +6,18 @@ and stove burners), each with its own opening pose on a 0.25 m grid; path
 distances are grid (Manhattan) steps between poses plus one step per quarter
 turn, as an agent that walks the grid and turns would count them. Objects in
 open receptacles are known, those behind closed doors are not, as after a
-first scan of the room.
+first scan of the room. `execute` applies a plan step to a state as the
+domain's effects say, standing in for a perfect executor and detector.
 """
 
 from __future__ import annotations
 
 import random
+from dataclasses import replace
 
 from hiprl.ontology import CAN_CONTAIN, OPENABLE_CLASSES
 from hiprl.planning.problem import ObjectState, PlanningState, ReceptacleState
+from hiprl.planning.result import CloseObject, GotoLocation, OpenObject, PickupObject, PlanAction, PutObject
 
 _SINGLES = ("Fridge", "Microwave", "Sink", "GarbageCan")
 
@@ -61,3 +64,30 @@ def _steps(a: tuple[int, int], b: tuple[int, int]) -> int:
     return dx + dz + turns
 
 
+
+
+def execute(state: PlanningState, step: PlanAction) -> PlanningState:
+    """The state after a plan step (with simulator ids, see PlanningProblem.resolve), as the domain
+    says it goes: what a perfect executor and detector would report back."""
+    receptacles = {r.id: r for r in state.receptacles}
+    objects = {o.id: o for o in state.objects}
+    held = state.held
+    location = state.agent_location
+    if isinstance(step, GotoLocation):
+        location = step.end
+        for r in state.receptacles:
+            if r.location == step.end and (not r.is_openable or r.opened):
+                receptacles[r.id] = replace(r, checked=True)
+    elif isinstance(step, OpenObject):
+        receptacles[step.receptacle] = replace(receptacles[step.receptacle], opened=True, checked=True)
+    elif isinstance(step, CloseObject):
+        receptacles[step.receptacle] = replace(receptacles[step.receptacle], opened=False)
+    elif isinstance(step, PickupObject):
+        objects[step.obj] = replace(objects[step.obj], receptacle=None, location=None)
+        held = step.obj
+    elif isinstance(step, PutObject):
+        objects[step.obj] = replace(objects[step.obj], receptacle=step.receptacle)
+        receptacles[step.receptacle] = replace(receptacles[step.receptacle], full=True)
+        held = None
+    return replace(state, agent_location=location, receptacles=tuple(receptacles.values()),
+                   objects=tuple(objects.values()), held=held)

@@ -18,7 +18,7 @@ import time
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Sequence
+from typing import Callable, Sequence
 
 from hiprl.planning.pddl import normalise_domain, normalise_problem
 from hiprl.planning.result import PlanResult, PlanStatus
@@ -31,11 +31,18 @@ class ProcessOutcome:
     output: str  # stdout and stderr together
     timed_out: bool = False
     start_error: str = ""
+    stopped: bool = False  # stopped at its budget, having produced what was asked
 
 
 def run_process(command: Sequence[str], *, timeout: float, memory_limit_mb: int | None = None,
-                cwd: str | None = None, stdin_path: str | None = None) -> ProcessOutcome:
-    """Run `command`, killing its whole process group if it outlives `timeout` seconds."""
+                cwd: str | None = None, stdin_path: str | None = None,
+                stop_after: float | None = None, done: Callable[[], bool] | None = None) -> ProcessOutcome:
+    """Run `command`, killing its whole process group if it outlives `timeout` seconds.
+
+    An anytime planner gets a budget: after `stop_after` seconds it is stopped
+    as soon as `done()` says it has produced something usable (a plan), and
+    only runs on to `timeout` while it has not.
+    """
 
     def limit_memory():
         if memory_limit_mb:
@@ -52,7 +59,25 @@ def run_process(command: Sequence[str], *, timeout: float, memory_limit_mb: int 
     finally:
         if stdin_path:
             stdin.close()
+    started = time.perf_counter()
     try:
+        if stop_after is not None and done is not None and stop_after < timeout:
+            try:
+                output, _ = process.communicate(timeout=max(stop_after, 0.001))
+                return ProcessOutcome(process.returncode, output.decode(errors="replace"))
+            except subprocess.TimeoutExpired:
+                while not done():
+                    left = timeout - (time.perf_counter() - started)
+                    if left <= 0:
+                        raise
+                    try:
+                        output, _ = process.communicate(timeout=min(left, 0.01))
+                        return ProcessOutcome(process.returncode, output.decode(errors="replace"))
+                    except subprocess.TimeoutExpired:
+                        continue
+                _kill_group(process)
+                output, _ = process.communicate()
+                return ProcessOutcome(None, output.decode(errors="replace"), stopped=True)
         output, _ = process.communicate(timeout=max(timeout, 0.001))
         return ProcessOutcome(process.returncode, output.decode(errors="replace"))
     except subprocess.TimeoutExpired:

@@ -5,6 +5,11 @@ task, then the `downward` search binary reading it. The search configuration
 is Fast Downward's own option string, so any of its searches can be named in
 YAML; `max_time` inside an `iterated(...)` search makes it anytime within a
 time budget, and the cheapest of the plans it wrote is returned.
+
+Between replans the translation is kept and only its initial state rewritten
+(`reuse_translation`), and the rest of the previous plan is returned when the
+state is the one its first step leads to (`reuse_plan`); see sas_reuse.py for
+when that is sound.
 """
 
 from __future__ import annotations
@@ -13,9 +18,13 @@ import re
 import sys
 import tempfile
 import time
+from collections import OrderedDict
+from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 
 from hiprl.planning.backends.base import Planner, ProcessOutcome, last_line, package_dir, run_process
+from hiprl.planning.backends.sas_reuse import SasTask, fluent_predicates, split_problem
 from hiprl.planning.result import PlanResult, PlanStatus
 
 DEFAULT_SEARCH = "lazy_greedy([ff()], preferred=[ff()])"
@@ -26,6 +35,17 @@ _OUT_OF_MEMORY = {20, 22}
 _OUT_OF_TIME = {21, 23}
 _PLAN_FOUND_OUT_OF_RESOURCES = {1, 2, 3}
 _SEARCH_INCOMPLETE = 12
+#: Translator messages for a task it simplified away using the initial state: never reused.
+_TRIVIAL_TASK = re.compile(r"Generating unsolvable task|Simplified to empty goal|trivially")
+_CACHED_TRANSLATIONS = 8
+
+
+@dataclass
+class _Translation:
+    task: SasTask
+    plan: tuple[str, ...] = ()  # the last plan found for this task ...
+    plan_state: list[int] | None = None  # ... from this state
+    plan_cost: float = 0.0
 
 
 def downward_binary() -> Path:
@@ -38,32 +58,89 @@ class FastDownwardPlanner(Planner):
     name = "fast_downward"
 
     def __init__(self, search: str = DEFAULT_SEARCH, timeout: float = 30.0, memory_limit_mb: int | None = 4096,
+                 search_time: float | None = None, reuse_translation: bool = True, reuse_plan: bool = True,
                  translate_options: tuple[str, ...] = (), binary: str | None = None):
         super().__init__(timeout=timeout, memory_limit_mb=memory_limit_mb)
+        if search_time is not None and search_time <= 0:
+            raise ValueError(f"search_time must be positive, got {search_time}")
         self.search = search
+        self.search_time = search_time
+        self.reuse_translation = reuse_translation
+        self.reuse_plan = reuse_plan
         self.translate_options = tuple(translate_options)
         self.binary = Path(binary) if binary else downward_binary()
+        self._translations: OrderedDict[tuple[str, str], _Translation] = OrderedDict()
+
+    def close(self) -> None:
+        self._translations.clear()
 
     def _solve(self, domain: str, problem: str, timeout: float) -> PlanResult:
         deadline = _Deadline(timeout)
         with tempfile.TemporaryDirectory(prefix="hiprl-fd-") as work:
             work_dir = Path(work)
-            (work_dir / "domain.pddl").write_text(domain)
-            (work_dir / "problem.pddl").write_text(problem)
-            translated = run_process(
-                [sys.executable, "-m", "fast_downward.translate", "domain.pddl", "problem.pddl",
-                 "--sas-file", "output.sas", *self.translate_options],
-                timeout=deadline.left(), memory_limit_mb=self.memory_limit_mb, cwd=work)
-            failure = _failure("translator", translated, timeout)
-            if failure:
-                return failure
-            return self.search_sas(work_dir, deadline)
+            split = split_problem(problem, _fluent_predicates(domain)) if self.reuse_translation else None
+            if split is None:
+                failure = self._translate(domain, problem, work_dir, deadline)
+                return failure or self.search_sas(work_dir, deadline)
+            key, atoms = (domain, split[0]), split[1]
+            translation = self._translations.get(key)
+            state = translation.task.state_for(atoms) if translation else None
+            if state is None:
+                failure = self._translate(domain, problem, work_dir, deadline)
+                if failure:
+                    return failure
+                output = (work_dir / "output.sas").read_text()
+                if _TRIVIAL_TASK.search(self._last_translator_output):
+                    return self.search_sas(work_dir, deadline)
+                translation = _Translation(SasTask(output, atoms))
+                self._remember(key, translation)
+                state = translation.task.init
+            else:
+                self._translations.move_to_end(key)
+                reused = self._reuse_plan(translation, state)
+                if reused:
+                    return reused
+                (work_dir / "output.sas").write_text(translation.task.text(state))
+            result = self.search_sas(work_dir, deadline)
+            if result.status is PlanStatus.SOLVED:
+                translation.plan, translation.plan_state = result.actions, state
+                translation.plan_cost = result.cost
+            return result
+
+    def _translate(self, domain: str, problem: str, work_dir: Path, deadline: "_Deadline") -> PlanResult | None:
+        """Write work_dir/output.sas; the failure it stands for, or None when it worked."""
+        (work_dir / "domain.pddl").write_text(domain)
+        (work_dir / "problem.pddl").write_text(problem)
+        translated = run_process(
+            [sys.executable, "-m", "fast_downward.translate", "domain.pddl", "problem.pddl",
+             "--sas-file", "output.sas", *self.translate_options],
+            timeout=deadline.left(), memory_limit_mb=self.memory_limit_mb, cwd=str(work_dir))
+        self._last_translator_output = translated.output
+        return _failure("translator", translated, deadline.total)
+
+    def _reuse_plan(self, translation: _Translation, state: list[int]) -> PlanResult | None:
+        """The rest of the previous plan, when `state` is where its first step leads."""
+        task, plan = translation.task, translation.plan
+        if not (self.reuse_plan and plan and translation.plan_state is not None):
+            return None
+        if task.after(translation.plan_state, plan[0]) != state:
+            return None
+        cost = translation.plan_cost - task.cost(plan[0])
+        translation.plan, translation.plan_state, translation.plan_cost = plan[1:], state, cost
+        return PlanResult(PlanStatus.SOLVED, actions=plan[1:], cost=cost,
+                          message="rest of the previous plan (state as that plan predicted)")
+
+    def _remember(self, key: tuple[str, str], translation: _Translation) -> None:
+        self._translations[key] = translation
+        while len(self._translations) > _CACHED_TRANSLATIONS:
+            self._translations.popitem(last=False)
 
     def search_sas(self, work_dir: Path, deadline: "_Deadline") -> PlanResult:
         """Run the search on work_dir/output.sas and read the plans it writes."""
         searched = run_process([str(self.binary), "--search", self.search, "--internal-plan-file", "sas_plan"],
                                timeout=deadline.left(), memory_limit_mb=self.memory_limit_mb,
-                               cwd=str(work_dir), stdin_path=str(work_dir / "output.sas"))
+                               cwd=str(work_dir), stdin_path=str(work_dir / "output.sas"),
+                               stop_after=self.search_time, done=lambda: bool(_read_plans(work_dir)))
         plans = _read_plans(work_dir)
         if plans:
             actions, cost = min(plans, key=lambda plan: plan[1])
@@ -80,6 +157,11 @@ class _Deadline:
 
     def left(self) -> float:
         return max(self._end - time.perf_counter(), 0.0)
+
+
+@lru_cache(maxsize=8)
+def _fluent_predicates(domain: str) -> frozenset[str]:
+    return fluent_predicates(domain)
 
 
 def _failure(stage: str, outcome: ProcessOutcome, timeout: float) -> PlanResult | None:
@@ -120,7 +202,7 @@ def _read_plans(work_dir: Path) -> list[tuple[tuple[str, ...], float]]:
         if not path.exists():
             continue
         lines = path.read_text().splitlines()
-        actions = tuple(line.strip() for line in lines if line.strip().startswith("("))
-        cost = next((float(m.group(1)) for line in lines if (m := _COST.search(line))), float("nan"))
-        plans.append((actions, cost))
+        costs = [float(m.group(1)) for line in lines if (m := _COST.search(line))]
+        if costs:  # the cost line comes last: a plan file without it is still being written
+            plans.append((tuple(line.strip() for line in lines if line.strip().startswith("(")), costs[0]))
     return plans

@@ -1,0 +1,203 @@
+"""Keeping what does not change between replans: Fast Downward's translated task, and the plan.
+
+The Planner controller solves the same problem again and again, each time
+after one action changed the state. Fast Downward's translator (grounding
+every GotoLocation over the distance table) is almost all of a call's time,
+yet between such calls only the *fluent* facts of the initial state change:
+the objects, the static facts (distances, types, where receptacles stand), the
+goal and the metric do not. So a translation is kept, keyed by everything but
+the fluent facts, and reused by rewriting only the initial state of the SAS
+task.
+
+That is sound only for states the translated task can express. The
+translator drops facts it proved unreachable from the first state and fixes
+facts it proved constant, so a new state is accepted only when
+
+- every fluent fact true in it is a value of some SAS variable, or was true
+  (and constant) in the translated state already;
+- every fluent fact true in the translated state but not represented (a
+  constant) is still true;
+- every SAS variable gets exactly one value (the translator's mutex groups
+  hold).
+
+Otherwise the task is translated afresh. States reached by executing the
+domain's own actions always pass; a knowledge update the domain cannot
+produce (a new object, a receptacle found full) changes the static key or
+fails a check, and costs one fresh translation.
+
+Plan reuse: when the new state is exactly the state the previous plan's first
+step leads to, the rest of that plan is still valid, with known cost.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+from hiprl.planning.sexpr import SList, parse
+
+_FACT = re.compile(r"\(\s*=\s*\([^()]*\)\s*[^()\s]+\s*\)|\([^()]*\)")
+_NOT_PREDICATES = frozenset({"and", "not", "forall", "exists", "when", "or", "imply", "increase",
+                             "decrease", "assign", "scale-up", "scale-down"})
+
+
+def fluent_predicates(domain_text: str) -> frozenset[str]:
+    """Predicates some action's effect changes; all others are static."""
+    found: set[str] = set()
+
+    def walk(expr):
+        if isinstance(expr, SList) and expr:
+            head = expr.head()
+            if head in ("increase", "decrease", "assign", "scale-up", "scale-down"):
+                return
+            if head == "forall":
+                walk(expr[2])
+            elif head == "when":
+                walk(expr[2])
+            elif head in _NOT_PREDICATES:
+                for item in expr[1:]:
+                    walk(item)
+            elif head is not None:
+                found.add(head)
+
+    for block in parse(domain_text, "<domain>")[2:]:
+        if isinstance(block, SList) and block.head() == ":action":
+            items = block[2:]
+            for key, value in zip(items[::2], items[1::2]):
+                if key.text == ":effect":
+                    walk(value)
+    return frozenset(found)
+
+
+def split_problem(problem_text: str, fluent: frozenset[str]) -> tuple[str, frozenset[str]] | None:
+    """(key of everything but the fluent initial facts, the fluent facts in SAS spelling).
+
+    Works on normalised (lower-case, ordered) problem text; None when the
+    sections cannot be found that simply."""
+    start, goal = problem_text.find("(:init"), problem_text.find("(:goal")
+    if start < 0 or goal < start:
+        return None
+    static, atoms = [], set()
+    for fact in _FACT.findall(problem_text, start + len("(:init"), goal):
+        words = fact[1:-1].split()
+        if words and words[0] in fluent:
+            atoms.add(f"{words[0]}({', '.join(words[1:])})")
+        else:
+            static.append(" ".join(fact.split()))
+    static.sort()
+    key = "\n".join([problem_text[:start], *static, problem_text[goal:]])
+    return key, frozenset(atoms)
+
+
+@dataclass(frozen=True)
+class SasOperator:
+    effects: tuple[tuple[tuple[tuple[int, int], ...], int, int], ...]  # (conditions, var, new value)
+    cost: int
+
+
+class SasTask:
+    """A translated task, split around its initial state so that the state can be replaced."""
+
+    def __init__(self, text: str, translated_atoms: frozenset[str]):
+        lines = text.split("\n")
+        begin, end = lines.index("begin_state"), lines.index("end_state")
+        self._head = "\n".join(lines[: begin + 1])
+        self._tail = "\n".join(lines[end:])
+        self.init = [int(v) for v in lines[begin + 1:end]]
+        self.value_names: list[list[str]] = []
+        self.derived: list[bool] = []
+        index = 0
+        while index < begin:
+            if lines[index] == "begin_variable":
+                layer, size = int(lines[index + 2]), int(lines[index + 3])
+                self.derived.append(layer >= 0)
+                self.value_names.append(lines[index + 4:index + 4 + size])
+                index += 4 + size
+            else:
+                index += 1
+        self._atom_value: dict[str, tuple[int, int]] = {}
+        self._default_value: list[int | None] = []
+        for var, names in enumerate(self.value_names):
+            default = None
+            for value, name in enumerate(names):
+                if name.startswith("Atom "):
+                    self._atom_value[name[5:]] = (var, value)
+                else:  # "NegatedAtom x" or "<none of those>": the value when no atom of the var holds
+                    default = value
+            self._default_value.append(default)
+        represented = set(self._atom_value)
+        self._constants = frozenset(translated_atoms - represented)  # true, and fixed by the translator
+        self._represented = frozenset(represented)
+        self._operators: dict[str, SasOperator] | None = None
+
+    def state_for(self, atoms: frozenset[str]) -> list[int] | None:
+        """The SAS initial state for these fluent facts, or None when the task cannot express it."""
+        if not self._constants <= atoms:
+            return None
+        unrepresented = atoms - self._represented
+        if not unrepresented <= self._constants:
+            return None
+        state = list(self.init)  # derived variables keep their default
+        for var, derived in enumerate(self.derived):
+            if not derived:
+                state[var] = None
+        for atom in atoms & self._represented:
+            var, value = self._atom_value[atom]
+            if state[var] is not None:
+                return None  # two facts of one mutex group
+            state[var] = value
+        for var, value in enumerate(state):
+            if value is None:
+                if self._default_value[var] is None:
+                    return None
+                state[var] = self._default_value[var]
+        return state
+
+    def text(self, state: list[int]) -> str:
+        return "\n".join([self._head, *map(str, state), self._tail])
+
+    def after(self, state: list[int], operator_name: str) -> list[int] | None:
+        """The state one operator leads to (derived variables left as they are), or None if unknown."""
+        operator = self.operators.get(operator_name)
+        if operator is None:
+            return None
+        new = list(state)
+        for conditions, var, value in operator.effects:
+            if any(self.derived[cvar] for cvar, _ in conditions):
+                return None  # would need the axioms evaluated
+            if all(state[cvar] == cval for cvar, cval in conditions):
+                new[var] = value
+        return new
+
+    def cost(self, operator_name: str) -> int | None:
+        operator = self.operators.get(operator_name)
+        return operator.cost if operator else None
+
+    @property
+    def operators(self) -> dict[str, SasOperator]:
+        if self._operators is None:
+            self._operators = _parse_operators(self._tail.split("\n"))
+        return self._operators
+
+
+def _parse_operators(lines: list[str]) -> dict[str, SasOperator]:
+    operators = {}
+    index = 0
+    while index < len(lines):
+        if lines[index] != "begin_operator":
+            index += 1
+            continue
+        name = f"({lines[index + 1].strip()})"
+        prevail_count = int(lines[index + 2])
+        index += 3 + prevail_count
+        effects = []
+        for _ in range(int(lines[index])):
+            numbers = [int(n) for n in lines[index + 1].split()]
+            count = numbers[0]
+            conditions = tuple(zip(numbers[1:1 + 2 * count:2], numbers[2:2 + 2 * count:2]))
+            var, _pre, post = numbers[1 + 2 * count:]
+            effects.append((conditions, var, post))
+            index += 1
+        operators[name] = SasOperator(tuple(effects), int(lines[index + 1]))
+        index += 2
+    return operators
