@@ -32,13 +32,13 @@ from __future__ import annotations
 import functools
 import json
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from hiprl.ontology import OPENABLE_CLASSES, iquad_class
 from hiprl.resources import DATA_DIR
-from hiprl.sim.types import GRID_SIZE, INTERACTION_DISTANCE, AgentPose
+from hiprl.sim.types import CAMERA_HEIGHT, FIELD_OF_VIEW, GRID_SIZE, INTERACTION_DISTANCE, AgentPose
 
 SCENES: tuple[str, ...] = tuple(f"FloorPlan{i}" for i in range(1, 31))
 TEST_SCENES: tuple[str, ...] = SCENES[:5]  # IQUAD's unseen rooms
@@ -164,12 +164,15 @@ def _build_layout(scene: str) -> RoomLayout:
         elif d.object_type in ("DiningTable", "SideTable"):
             d.box = room.table_box(d)
     fridges = [d.box for d in by_class.get("Fridge", [])]
+    base_units = [d for d in drafts if d.object_type in ("Cabinet", "Drawer") and d.box[4] <= 1.0]
     for d in by_class.get("CounterTop", []):
-        d.box = room.counter_box(d, fridges)
+        d.box = room.counter_box(d, fridges, [b.box for b in base_units])
     for d in by_class.get("Sink", []):
         top = room.surface_height(d.position, by_class.get("CounterTop", []), d.position[1] + 0.03)
         d.box = room.fitted(d, width=0.55, depth=0.42, y=(top - 0.2, top), front=0.21)
     doors = [d for d in drafts if d.object_type in ("Cabinet", "Drawer")]
+    for d in doors:
+        _align_with_counter(d, by_class.get("CounterTop", []))
     _split_rows(doors)
     for d in doors:  # widened doors keep off the floor too
         d.box = room.clear_of_floor(d.box, d.position)
@@ -178,7 +181,7 @@ def _build_layout(scene: str) -> RoomLayout:
         can = room.garbage_can(drafts)
         if can is not None:
             drafts.append(can)
-    specs = tuple(_spec(d, drafts, room) for d in drafts)
+    specs = tuple(_spec(d, drafts) for d in drafts)
     x0, z0, x1, z1 = room.bounds
     return RoomLayout(scene, floor, specs, (x0, z0, x1, z1), object_types)
 
@@ -301,7 +304,9 @@ class _Room:
         y = d.position[1]
         if d.object_type == "Drawer":
             return self.fitted(d, width=0.5, depth=0.5, y=(y - 0.09, y + 0.09), front=0.03)
-        if y >= 1.2:  # wall cabinet; the data position is near its doors
+        if y >= 1.6:  # wall cabinet, its bottom shelf at eye level so its contents can be seen
+            return self.fitted(d, width=0.5, depth=0.38, y=(CAMERA_HEIGHT - WALL, y + 0.33), front=0.03)
+        if y >= 1.2:  # a cabinet over a counter or fridge; the data position is near its doors
             return self.fitted(d, width=0.5, depth=0.38, y=(y - 0.33, y + 0.33), front=0.03)
         return self.fitted(d, width=0.5, depth=0.55, y=(max(0.08, y - 0.35), min(0.86, y + 0.35)), front=0.03)
 
@@ -311,8 +316,9 @@ class _Room:
         box = self.oriented(d.position, d.facing, half[1], half[1], half[0], (0.0, top))
         return self.clear_of_floor(box, d.position)
 
-    def counter_box(self, d: _Draft, obstacles: list[np.ndarray]) -> np.ndarray:
-        """A counter top grows along its wall up to 2.5 m each side and back to the wall."""
+    def counter_box(self, d: _Draft, obstacles: list[np.ndarray], base_units: list[np.ndarray]) -> np.ndarray:
+        """A counter top grows along its wall up to 2.5 m each side and back to the wall,
+        and over the base cabinets and drawers next to it."""
         x0, z0, x1, z1 = self.bounds
         top = d.position[1]
         box = np.array([max(x0, d.position[0] - 2.5), top - 0.06, max(z0, d.position[2] - 2.5),
@@ -329,6 +335,13 @@ class _Room:
             box[2] = max(box[2], front_limit[1])
         for obstacle in obstacles:
             box = _cut(box, d.position, obstacle[[0, 2, 3, 5]], 0.01)
+        box = self.clear_of_floor(box, d.position)
+        reach = 0.3
+        for unit in base_units:
+            if (unit[0] < box[3] + reach and box[0] - reach < unit[3] and unit[2] < box[5] + reach
+                    and box[2] - reach < unit[5] and unit[4] < box[1] + 0.05):
+                box[[0, 2]] = np.minimum(box[[0, 2]], unit[[0, 2]])
+                box[[3, 5]] = np.maximum(box[[3, 5]], unit[[3, 5]])
         return self.clear_of_floor(box, d.position)
 
     def clear_of_floor(self, box: np.ndarray, position: np.ndarray) -> np.ndarray:
@@ -422,8 +435,8 @@ class _Room:
                 box = np.array([x - half, 0.0, z - half, x + half, 0.42, z + half])
                 if box[0] < x0 or box[3] > x1 or box[2] < z0 or box[5] > z1:
                     continue
-                if any(_overlaps(box, d.box) for d in drafts if d.box[1] < HEAD_HEIGHT):
-                    continue
+                if any(_overlaps_floor(box, d.box) for d in drafts if d.box[1] < HEAD_HEIGHT):
+                    continue  # counters count with the base cabinets under them
                 near = np.abs(self.floor - (x, z)).max(axis=1)
                 if near.min() < GRID_SIZE - 1e-6:
                     continue
@@ -451,6 +464,10 @@ class _Room:
 
 def _overlaps(a: np.ndarray, b: np.ndarray) -> bool:
     return bool((a[:3] < b[3:]).all() and (b[:3] < a[3:]).all())
+
+
+def _overlaps_floor(a: np.ndarray, b: np.ndarray) -> bool:
+    return bool(a[0] < b[3] and b[0] < a[3] and a[2] < b[5] and b[2] < a[5])
 
 
 def _box_distance(box: np.ndarray, point: np.ndarray) -> float:
@@ -485,6 +502,23 @@ def _cut(box: np.ndarray, position: np.ndarray, rect: np.ndarray, margin: float)
     return box
 
 
+def _align_with_counter(d: _Draft, counters: list[_Draft]) -> None:
+    """Bring the front of a base cabinet or drawer flush with the counter over it."""
+    if d.box[4] > 1.0:
+        return
+    dx, dz = DIRECTIONS[d.facing]
+    axis, sign = (0, dx) if dx else (2, dz)
+    for c in counters:
+        if not (c.box[0] <= d.position[0] <= c.box[3] and c.box[2] <= d.position[2] <= c.box[5]):
+            continue
+        counter_front = c.box[axis + 3] if sign > 0 else c.box[axis]
+        if sign > 0 and counter_front - 0.01 > d.box[axis + 3]:
+            d.box[axis + 3] = counter_front - 0.01
+        elif sign < 0 and counter_front + 0.01 < d.box[axis]:
+            d.box[axis] = counter_front + 0.01
+        return
+
+
 def _split_rows(drafts: list[_Draft]) -> None:
     """Separate cabinet doors and drawers that would share space: stacked ones vertically,
     side-by-side ones at the midpoint of their positions (at least MIN_DOOR apart)."""
@@ -515,75 +549,127 @@ def _split_rows(drafts: list[_Draft]) -> None:
 # slots: where small objects go
 
 WALL = 0.02  # wall thickness of boxed receptacles
-FRIDGE_SHELVES = (0.1, 0.55, 1.0)  # shelf heights above the fridge's floor
+FRIDGE_SHELVES = (0.1, 0.55, 1.0, 1.4)  # shelf heights above the fridge's floor
 OPEN_SURFACES = ("CounterTop", "DiningTable", "SideTable", "Shelf")
+OPEN_TOPPED = ("Sink", "GarbageCan")
+DRAWER_SLIDE_FRACTION = 0.8  # of a drawer's depth, how far it slides out when opened
+VIEW_MARGIN = 0.9  # slots must project inside this fraction of the image's half-size
+HORIZON_FALLBACKS = (0, 30, -30, 60)
 
 
-def _spec(d: _Draft, drafts: list[_Draft], room: _Room) -> ReceptacleSpec:
+def _spec(d: _Draft, drafts: list[_Draft]) -> ReceptacleSpec:
     iquad = iquad_class(d.object_type)
-    slots = _slots(d, drafts)
+    pose, slots = _pose_and_slots(d, drafts)
     box = d.box
     center = tuple(float(v) for v in (box[:3] + box[3:]) / 2)
     size = tuple(float(v) for v in box[3:] - box[:3])
-    return ReceptacleSpec(d.object_id, d.object_type, iquad, center, size, iquad in OPENABLE_CLASSES, d.pose,
+    return ReceptacleSpec(d.object_id, d.object_type, iquad, center, size, iquad in OPENABLE_CLASSES, pose,
                           len(slots), d.facing, slots, d.placed)
 
 
-def _slots(d: _Draft, drafts: list[_Draft]) -> tuple[tuple[float, float, float], ...]:
-    box = d.box
+def _pose_and_slots(d: _Draft, drafts: list[_Draft]) -> tuple[AgentPose, tuple[tuple[float, float, float], ...]]:
+    """The slots seen from the opening pose (through the opening, once opened). Where the data's
+    horizon sees none of them (e.g. looking up at a shelf below eye level), the first horizon of
+    HORIZON_FALLBACKS that sees some replaces it; where none does, the slot nearest the pose is kept."""
     if d.object_type == "StoveBurner":
-        return ()
+        return d.pose, ()
+    candidates = _candidate_slots(d, drafts)
+    for horizon in (d.pose.horizon,) + HORIZON_FALLBACKS:
+        pose = replace(d.pose, horizon=horizon)
+        seen = [slot for slot in candidates if _slot_seen(d, pose, np.array(slot))]
+        if seen:
+            break
+    else:
+        pose = d.pose
+        seen = [min(candidates, key=lambda slot: (round(float(np.hypot(slot[0] - pose.x, slot[2] - pose.z)), 3), slot))]
+    seen.sort(key=lambda slot: (round(float(np.hypot(slot[0] - pose.x, slot[2] - pose.z)), 3), slot))
+    return pose, tuple(seen[:MAX_CAPACITY])
+
+
+def _candidate_slots(d: _Draft, drafts: list[_Draft]) -> list[tuple[float, float, float]]:
+    box = d.box
     if d.object_type in OPEN_SURFACES:
         inset, levels = 0.08, [box[4]]
     elif d.object_type == "Fridge":
         inset, levels = WALL + 0.06, [box[1] + h for h in FRIDGE_SHELVES]
-    elif d.object_type == "Sink":
-        inset, levels = WALL + 0.06, [box[1] + WALL]
     else:
         inset, levels = WALL + 0.05, [box[1] + WALL]
-    # the front of a boxed receptacle holds its door: keep slots off it
-    dx, dz = DIRECTIONS[d.facing]
     lo = np.array([box[0], box[2]]) + inset
     hi = np.array([box[3], box[5]]) - inset
-    if d.object_type not in OPEN_SURFACES:
-        front = 0.05
-        if dx > 0:
-            hi[0] -= front
-        elif dx < 0:
-            lo[0] += front
-        elif dz > 0:
-            hi[1] -= front
+    if d.object_type not in OPEN_SURFACES + OPEN_TOPPED:  # keep slots off the door
+        dx, dz = DIRECTIONS[d.facing]
+        axis, sign = (0, dx) if dx else (1, dz)
+        if sign > 0:
+            hi[axis] -= 0.05
         else:
-            lo[1] += front
+            lo[axis] += 0.05
     axes = []
     for k in range(2):
-        n = max(1, int((hi[k] - lo[k]) // SLOT_PITCH) + 1) if hi[k] > lo[k] else 1
+        n = int((hi[k] - lo[k]) // SLOT_PITCH) + 1 if hi[k] > lo[k] else 1
         axes.append(np.linspace(lo[k], hi[k], n) if n > 1 else np.array([(lo[k] + hi[k]) / 2]))
-    occupied = [o.box for o in drafts if o is not d and o.object_type != "CounterTop"
-                and (o.box[1] <= levels[-1] + 0.3 and o.box[4] >= levels[0] - 0.01)]
-    pose = d.pose
-    eye = np.array([pose.x, pose.z])
-    view = np.array(DIRECTIONS[pose.rotation % 360])
+    standing = [o.box for o in drafts if o is not d and o.object_type != "CounterTop"]
     slots = []
     for y in levels:
         for x in axes[0]:
             for z in axes[1]:
-                rel = np.array([x, z]) - eye
-                distance = float(np.hypot(*rel))
-                if distance > INTERACTION_DISTANCE - 0.05:
-                    continue
-                if distance > 1e-6 and float(rel @ view) / distance < math.cos(math.radians(27)):
-                    continue  # outside the view
                 point = np.array([x, y + 0.05, z])
-                if any((o[:3] - 0.08 <= point).all() and (point <= o[3:] + 0.08).all() for o in occupied
-                       if d.object_type in OPEN_SURFACES):
+                if d.object_type in OPEN_SURFACES and any(
+                        (o[:3] - 0.08 <= point).all() and (point <= o[3:] + 0.08).all() for o in standing):
                     continue  # something stands there (sink, microwave, burners)
                 slots.append((float(x), float(y), float(z)))
-    if not slots:  # out of the opening pose's reach: the one slot nearest it
-        slots = [min(((float(x), float(levels[0]), float(z)) for x in axes[0] for z in axes[1]),
-                     key=lambda s: (round(float(np.hypot(s[0] - pose.x, s[2] - pose.z)), 3), s))]
-    if len(slots) > MAX_CAPACITY:  # keep a spread subset, nearest the opening pose first
-        slots.sort(key=lambda s: (round(float(np.hypot(s[0] - pose.x, s[2] - pose.z)), 3), s))
-        slots = slots[:MAX_CAPACITY]
-    return tuple(slots)
+    return slots
 
+
+def drawer_travel(d_box: np.ndarray, facing: int) -> np.ndarray:
+    """THOR displacement of an opened drawer of this box."""
+    dx, dz = DIRECTIONS[facing]
+    depth = (d_box[3] - d_box[0]) if dx else (d_box[5] - d_box[2])
+    return DRAWER_SLIDE_FRACTION * depth * np.array([dx, 0.0, dz])
+
+
+def _slot_seen(d: _Draft, pose: AgentPose, slot: np.ndarray) -> bool:
+    """Whether a small object on `slot` is in the view of `pose`, within reach, and (for boxed
+    receptacles, opened) seen through the receptacle's opening rather than through its walls."""
+    box = d.box
+    target = slot + (0.0, 0.03, 0.0)
+    if d.object_type == "Drawer":
+        target = target + drawer_travel(box, d.facing)
+    eye = np.array([pose.x, CAMERA_HEIGHT, pose.z])
+    if float(np.hypot(target[0] - eye[0], target[2] - eye[2])) > INTERACTION_DISTANCE - 0.1:
+        return False
+    heading, pitch = math.radians(pose.rotation), math.radians(pose.horizon)
+    forward = np.array([math.sin(heading) * math.cos(pitch), -math.sin(pitch), math.cos(heading) * math.cos(pitch)])
+    right = np.array([math.cos(heading), 0.0, -math.sin(heading)])
+    up = np.cross(forward, right)
+    rel = target - eye
+    along = float(rel @ forward)
+    limit = math.tan(math.radians(FIELD_OF_VIEW / 2)) * VIEW_MARGIN
+    if along <= 0.1 or abs(float(rel @ right)) / along > limit or abs(float(rel @ up)) / along > limit:
+        return False
+    if d.object_type in OPEN_SURFACES:
+        return True
+    dx, dz = DIRECTIONS[d.facing]
+    axis, sign = (0, dx) if dx else (2, dz)
+    lateral = 2 if axis == 0 else 0
+    if d.object_type in OPEN_TOPPED + ("Drawer",):
+        # through the top: the whole basin, or the part of the drawer pulled out of its housing
+        top = box[4] - WALL
+        lo, hi = box[[0, 2]].copy(), box[[3, 5]].copy()
+        if d.object_type == "Drawer":
+            front = box[axis + 3] if sign > 0 else box[axis]
+            travel = float(np.abs(drawer_travel(box, d.facing)).sum())
+            k = 0 if axis == 0 else 1
+            lo[k], hi[k] = sorted((front, front + sign * travel))
+        if eye[1] <= top:
+            return False
+        t = (eye[1] - top) / (eye[1] - target[1])
+        crossing = eye + t * (target - eye)
+        return bool(lo[0] + WALL < crossing[0] < hi[0] - WALL and lo[1] + WALL < crossing[2] < hi[1] - WALL)
+    # through the front face of a boxed receptacle
+    front = box[axis + 3] if sign > 0 else box[axis]
+    if (eye[axis] - front) * sign <= 0:
+        return False
+    t = (eye[axis] - front) / (eye[axis] - target[axis])
+    crossing = eye + t * (target - eye)
+    return bool(box[lateral] + WALL < crossing[lateral] < box[lateral + 3] - WALL
+                and box[1] + WALL < crossing[1] < box[4] - WALL)

@@ -45,6 +45,7 @@ class SpawnedObject:
     parent: str  # receptacle object_id
     position: tuple[float, float, float]  # centre of the object's box, world frame
     rotation: int = 0  # heading of the object's long axis, degrees (0: along x)
+    slot: int = 0  # index into the parent's slots
 
     @property
     def size(self) -> tuple[float, float, float]:
@@ -79,7 +80,7 @@ def spawn_objects(layout: RoomLayout, seed: int) -> tuple[SpawnedObject, ...]:
             rotation = 90 if dx else 0
             height = OBJECT_SIZES[object_type][1]
             spawned.append(SpawnedObject(f"{object_type}|{number}", object_type, receptacle.object_id,
-                                         (x, y + height / 2, z), rotation))
+                                         (x, y + height / 2, z), rotation, slot))
     return tuple(spawned)
 
 
