@@ -41,4 +41,10 @@ def build_agent(node: Any, cfg: Any) -> Any:
 
     accepted = parameters_of(import_target(str(node._target_), "controller"))
     injected = {name: build(cfg[name]) for name in INJECTED_COMPONENTS if name in accepted and name not in node}
-    return build(node, **injected)
+    # Built objects go to the partial, not through instantiate: Hydra would turn
+    # dataclass instances back into configs.
+    factory = build(node, _partial_=True)
+    try:
+        return factory(**injected)
+    except ValueError as error:
+        raise ConfigError(f"{node._target_}: {error}") from None

@@ -56,12 +56,17 @@ class EpisodeWorker:
         simulator = self.simulator(episode.scene)
         outcome = self.agent.run_episode(simulator, self.task, episode)
         record = self.task.score(episode, outcome, simulator.metadata())
-        reference = outcome if self.reference is self.agent else self.reference.run_episode(simulator, self.task, episode)
+        if self.reference is self.agent:
+            reference, reference_record = outcome, record
+        else:
+            reference = self.reference.run_episode(simulator, self.task, episode)
+            reference_record = self.task.score(episode, reference, simulator.metadata())
         baseline = self.baseline.run_episode(simulator, self.task, episode)
         baseline_record = self.task.score(episode, baseline, simulator.metadata())
         return {
             **replace(record, shortest_path_length=reference.length).to_dict(),
             "status": outcome.status,
+            "reference_success": reference_record.success,
             "baseline_success": baseline_record.success,
             "seconds": round(time.perf_counter() - started, 3),
         }
@@ -82,9 +87,12 @@ def _run_in_worker(episode: Any) -> dict[str, Any]:
 
 def run_episodes(cfg: DictConfig, episodes: list[Any]) -> list[dict[str, Any]]:
     """Results of every episode, in episode order, with a progress bar."""
-    progress = tqdm(total=len(episodes), desc="episodes", unit="ep", disable=not cfg.eval.progress, file=sys.stderr)
+    def progress_bar() -> tqdm:
+        return tqdm(total=len(episodes), desc="episodes", unit="ep", disable=not cfg.eval.progress, file=sys.stderr)
+
     if cfg.eval.workers == 1:
         worker = EpisodeWorker(cfg)
+        progress = progress_bar()
         results = []
         for episode in episodes:
             results.append(worker.run(episode))
@@ -94,6 +102,7 @@ def run_episodes(cfg: DictConfig, episodes: list[Any]) -> list[dict[str, Any]]:
     cfg_yaml = OmegaConf.to_yaml(cfg, resolve=True)
     context = multiprocessing.get_context("spawn")  # no forked MuJoCo/EGL state
     results_by_index: dict[int, dict[str, Any]] = {}
+    progress = progress_bar()
     with ProcessPoolExecutor(cfg.eval.workers, mp_context=context, initializer=_init_worker,
                              initargs=(cfg_yaml,)) as pool:
         futures = {pool.submit(_run_in_worker, episode): i for i, episode in enumerate(episodes)}
