@@ -1,0 +1,53 @@
+"""An evaluation run writes the results files BRIEF's public interface promises."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+FAST = ["controller=random", "controller@eval.reference=random", "controller@eval.baseline=random",
+        "simulator.width=32", "simulator.height=32", "eval.progress=false"]
+
+
+def evaluate(run_dir: Path, *overrides: str) -> tuple[dict, list[dict]]:
+    result = subprocess.run(
+        [sys.executable, "-m", "hiprl", *FAST, *overrides, f"hydra.run.dir={run_dir}"],
+        capture_output=True, text=True, timeout=300,
+    )
+    assert result.returncode == 0, result.stderr
+    metrics = json.loads((run_dir / "metrics.json").read_text())
+    episodes = [json.loads(line) for line in (run_dir / "episodes.jsonl").read_text().splitlines()]
+    return metrics, episodes
+
+
+@pytest.mark.parametrize(("task", "score", "text"), [("iqa", "accuracy", "question"), ("vsp", "success", "task")])
+def test_run_writes_metrics_and_episodes(tmp_path: Path, task: str, score: str, text: str) -> None:
+    metrics, episodes = evaluate(tmp_path, f"task={task}", "eval.episodes=2")
+    for key in ("task", "controller", "perception", "navigation", "split", "episodes", score,
+                "episode_length", "spl", "sspl"):
+        assert key in metrics, key
+    assert (metrics["task"], metrics["controller"], metrics["split"], metrics["episodes"]) == (task, "random", "unseen", 2)
+    assert len(episodes) == 2
+    for episode in episodes:
+        assert episode["scene"] in {f"FloorPlan{i}" for i in range(1, 6)}
+        for key in ("seed", "text", "answer", "truth", "success", "length", "shortest_path_length"):
+            assert key in episode, key
+    assert metrics["episode_length"] == sum(e["length"] for e in episodes) / 2
+
+
+def test_seeded_evaluation_is_reproducible(tmp_path: Path) -> None:
+    first = evaluate(tmp_path / "a", "task=iqa", "eval.episodes=2", "seed=3")[1]
+    second = evaluate(tmp_path / "b", "task=iqa", "eval.episodes=2", "seed=3")[1]
+    strip = [{k: v for k, v in e.items() if k != "seconds"} for e in first]
+    assert strip == [{k: v for k, v in e.items() if k != "seconds"} for e in second]
+
+
+def test_workers_give_the_same_results_as_one_process(tmp_path: Path) -> None:
+    serial = evaluate(tmp_path / "serial", "task=vsp", "eval.episodes=2")[1]
+    parallel = evaluate(tmp_path / "parallel", "task=vsp", "eval.episodes=2", "eval.workers=2")[1]
+    strip = lambda runs: [{k: v for k, v in e.items() if k != "seconds"} for e in runs]  # noqa: E731
+    assert strip(serial) == strip(parallel)
