@@ -6,6 +6,10 @@ anywhere), builds the map from depth as it moves, and replans when a
 MoveAhead is blocked (the cell ahead becomes occupied) or when the map shows
 its path crossing an obstacle.
 
+Depth is asked for at a navigation step only while the path ahead crosses
+cells not yet mapped (rendering it costs more than the step itself); the
+detector's views are mapped too.
+
 Mapping from depth: pixels are backprojected to the world; points near floor
 height make their cell free, points between `obstacle_min_height` and
 `obstacle_max_height` (enough of them in one view) make it occupied; cells the
@@ -21,7 +25,7 @@ import numpy as np
 
 from hiprl.controllers.acting import Actor
 from hiprl.controllers.search import AHEAD, UNREACHABLE, State, astar, heading_of, step_distances
-from hiprl.knowledge import FREE, OCCUPIED, KnowledgeView, SpaceWriter
+from hiprl.knowledge import FREE, OCCUPIED, UNKNOWN, KnowledgeView, SpaceWriter
 from hiprl.perception.geometry import Intrinsics, backproject
 from hiprl.sim.types import HORIZONS, AgentPose, Observation
 
@@ -159,7 +163,6 @@ class Navigator:
         if pose.horizon not in HORIZONS:
             raise ValueError(f"horizon {pose.horizon} is not one of {HORIZONS}")
         start_steps = self.actor.steps
-        modalities = ("depth",) if self.config.mapped else ()
         for _ in range(self.config.max_replans):
             with self.actor.timed("navigation planning"):
                 path = self.path_to(pose)
@@ -170,14 +173,16 @@ class Navigator:
             replan = False
             for index, action in enumerate(path):
                 before = self.actor.pose
-                result = self.actor.step(action, modalities=modalities)
+                # Depth is costly to render: ask for it only while the way ahead is not yet mapped.
+                looking = self.config.mapped and self._crosses_unknown(path[index:])
+                result = self.actor.step(action, modalities=("depth",) if looking else ())
                 if not result.success:
                     if action != "MoveAhead":
                         return NavigationResult(False, self.actor.steps - start_steps, result.error)
                     self._mark_blocked(before)
                     replan = True
                     break
-                if self.config.mapped:
+                if looking:
                     self.observe(result.observation)
                     if not self._still_passable(path[index + 1:], pose):
                         replan = True
@@ -199,17 +204,25 @@ class Navigator:
             self._blocked.add((a + da, b + db))
             self.writer.mark(np.array([a + da]), np.array([b + db]), OCCUPIED)
 
-    def _still_passable(self, remaining: list[str], goal: AgentPose) -> bool:
-        traversable = self._traversable_to(goal)
+    def _cells_ahead(self, remaining: list[str]) -> list[tuple[int, int]]:
+        """The cells the remaining actions walk into, from the current pose."""
         a, b, h = self.state_of(self.actor.pose)
+        cells = []
         for action in remaining:
             if action == "MoveAhead":
                 a, b = a + AHEAD[h][0], b + AHEAD[h][1]
-                if not traversable[a, b]:
-                    return False
+                cells.append((a, b))
             elif action in ("RotateLeft", "RotateRight"):
                 h = (h + (1 if action == "RotateRight" else -1)) % len(AHEAD)
-        return True
+        return cells
+
+    def _still_passable(self, remaining: list[str], goal: AgentPose) -> bool:
+        traversable = self._traversable_to(goal)
+        return all(traversable[cell] for cell in self._cells_ahead(remaining))
+
+    def _crosses_unknown(self, remaining: list[str]) -> bool:
+        cells = self.view.space.cells
+        return any(cells[cell] == UNKNOWN for cell in self._cells_ahead(remaining))
 
     # --- distances for planning ------------------------------------------------------
 

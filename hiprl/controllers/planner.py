@@ -62,6 +62,13 @@ def _pose_key(pose: AgentPose) -> tuple:
     return pose.cell, round(pose.rotation) % 360, pose.horizon
 
 
+def _location_name(key: tuple) -> str:
+    """A name that stays the same across replans, so that a planner may keep what it
+    derived from the unchanged part of the problem."""
+    (i, j), rotation, horizon = key
+    return "loc_" + "_".join(f"m{-v}" if v < 0 else str(v) for v in (i, j, rotation, horizon))
+
+
 def interaction_pose_near(view: KnowledgeView, receptacle: KnownReceptacle) -> AgentPose | None:
     """A pose on a free cell within reach of a receptacle's box, facing it, for
     receptacles the detector gave no interaction pose (no layout id)."""
@@ -118,7 +125,7 @@ class PlannerController:
         keys = list(poses)
         table = self.navigator.distances([poses[k] for k in keys])
         reachable = {k for k, steps in zip(keys, table[0]) if steps != UNREACHABLE}
-        names = {k: f"loc{i}" for i, k in enumerate(keys) if k in reachable}
+        names = {k: _location_name(k) for k in keys if k in reachable}
         # A pair with no path (possible on a partial map) gets a cost no plan would choose.
         worst = int(table[table != UNREACHABLE].max(initial=0)) * 10 + 1000
         distances = {(names[a], names[b]): int(table[i, j]) if table[i, j] != UNREACHABLE else worst

@@ -71,17 +71,20 @@ def test_the_mug_hidden_in_a_closed_cabinet_is_found(mug_in_cabinet):
         assert outcome.knowledge.receptacle(mug[0].container).record.instance_id == CABINET.object_id
 
 
-def test_oracle_is_no_longer_than_planner_only_when_nothing_needs_searching():
+def test_planner_only_gives_up_on_what_it_has_not_seen_and_the_oracle_does_not():
+    # The paper's myopia: a plan can only use what is known, and Planner Only knows only what it saw.
     apple_counter = receptacle("TableTop", 1)
     sim = kitchen(Apple_1=apple_counter.object_id)
-    sim.start = apple_counter.opening_pose
+    sim.start = apple_counter.opening_pose  # the apple in view, no sink in view
     task = Task(SCENE, 0, "Put an apple in the sink.", "Apple", "Sink")
-    lengths = {name: agent.run_episode(sim, None, task).length for name, agent in AGENTS.items()}
-    assert lengths["oracle"] <= lengths["planner_only_gt"]
-    # Not so when something must be searched for: facing the right cabinet, Planner Only opens it
-    # at once, while the oracle plans a search of every receptacle it knows and meets this one
-    # wherever its plan puts it. l_i is an estimate, as in the paper (its 88.7 exceeds Planner
-    # Only's 57.0 with GT navigation).
+    planner_only = AGENTS["planner_only_gt"].run_episode(sim, None, task)
+    assert planner_only.status == "impossible"
+    assert planner_only.length == 12 + 2  # it turned through the scan (12 turns, 2 horizon changes)
+    oracle = AGENTS["oracle"].run_episode(sim, None, task)
+    assert oracle.status == "goal_reached" and sim.where["Apple|1"] == SINK.object_id
+    # So the oracle's length l_i is no bound on Planner Only's: facing the right cabinet, Planner
+    # Only opens it at once while the oracle plans a search of everything it knows. As in the
+    # paper, whose shortest-path estimate (88.7) exceeds Planner Only's length with GT navigation (57.0).
 
 
 def test_no_is_answered_after_every_capable_receptacle_was_checked():
