@@ -40,6 +40,10 @@ class RoomContents:
             return by_id[obj.parent].iquad_type
 
         placements = [(obj.iquad_type, container_of(obj)) for obj in metadata.objects if not obj.is_receptacle]
+        if metadata.held_object is not None and metadata.held_object not in by_id:
+            # A simulator may leave the held object out of the scene's objects; it is
+            # still in the room. Its class is the id's first field, as in AI2-THOR ("Mug|1").
+            placements.append((metadata.held_object.split("|")[0], None))
         return cls.from_placements(placements, (obj.iquad_type for obj in metadata.objects if obj.is_receptacle))
 
     @cached_property

@@ -30,6 +30,12 @@ def test_a_held_object_is_in_the_room_but_in_no_receptacle():
     assert iqa_answer(ParsedQuestion("contains", "Egg", "Fridge"), metadata) is False
 
 
+def test_a_held_object_left_out_of_the_objects_still_counts():
+    metadata = kitchen(obj("Egg|1", "Egg", "Fridge|1"), held="Egg|2")
+    assert iqa_answer(ParsedQuestion("counting", "Egg", None), metadata) == 2
+    assert iqa_answer(ParsedQuestion("counting", "Egg", "Fridge"), metadata) == 1
+
+
 PUT_MUG_IN_SINK = VSPEpisode("FloorPlan1", 0, "Put a mug in the sink.", "Mug", "Sink")
 
 
@@ -43,6 +49,7 @@ def test_vsp_succeeds_with_the_object_in_the_target_and_everything_closed():
         kitchen(obj("Mug|1", "Mug", "CounterTop|1")),  # not in the target
         kitchen(obj("Mug|1", "Mug", "Sink|1"), fridge_open=True),  # something left open
         kitchen(obj("Mug|1", "Mug", None), held="Mug|1"),  # still in hand
+        kitchen(held="Mug|1"),  # in hand, left out of the objects
         kitchen(obj("Bowl|1", "Bowl", "Sink|1")),  # another class
     ],
 )

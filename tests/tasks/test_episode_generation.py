@@ -6,7 +6,7 @@ from task_scenes import obj, scene
 from hiprl.ontology import CAN_CONTAIN, OPENABLE_CLASSES
 from hiprl.sim.layout import TEST_SCENES, TRAIN_SCENES, load_layout
 from hiprl.sim.spawn import spawn_objects
-from hiprl.tasks import QUESTION_TYPES, iqa_answer, iqa_episodes, vsp_episodes
+from hiprl.tasks import QUESTION_TYPES, iqa_answer, iqa_episodes, vsp_episodes, vsp_success
 from hiprl.tasks.iqa import CONTAINS_CLASSES
 from hiprl.tasks.splits import SEED_POOL_SIZE, SPLITS
 from hiprl.tasks.vsp import TASK_PAIRS
@@ -112,3 +112,17 @@ def test_vsp_tasks_are_possible_and_not_already_done():
 def test_bad_arguments_are_one_line_errors(call, message):
     with pytest.raises(ValueError, match=message):
         call()
+
+
+def test_the_simulators_scene_agrees_with_generation():
+    from hiprl.sim import KitchenSimulator
+
+    for room in TEST_SCENES:
+        simulator = KitchenSimulator(room)
+        for episode in [e for e in iqa_episodes("unseen", count=120) if e.scene == room][:3]:
+            simulator.reset(episode.seed)
+            assert iqa_answer(episode, simulator.metadata()) == episode.answer
+        for task in [t for t in vsp_episodes("unseen", count=60) if t.scene == room][:1]:
+            simulator.reset(task.seed)
+            assert not vsp_success(task, simulator.metadata())
+        simulator.close()
