@@ -1,0 +1,87 @@
+"""Whole episodes in a real kitchen with GT perception (FloorPlan14, spawn seed 5: its only
+mug is in a closed cabinet, there are no bowls, three potatoes, an egg in the microwave)."""
+
+import pytest
+
+from hiprl.controllers import NavigationConfig, OracleAgent, PlannerOnlyAgent
+from hiprl.ontology import can_contain
+from hiprl.sim.kitchen import KitchenSimulator
+from hiprl.tasks import IQAEpisode, VSPEpisode, iqa_answer, vsp_success
+
+SCENE, SEED = "FloorPlan14", 5
+
+
+def question(text, kind, obj, container=None):
+    return IQAEpisode(SCENE, SEED, text, kind, obj, container, None)
+
+
+MUG = question("Is there a mug in the room?", "existence", "Mug")
+BOWL = question("Is there a bowl in the room?", "existence", "Bowl")
+POTATOES = question("How many potatoes are in the room?", "counting", "Potato")
+POTATO_TO_MICROWAVE = VSPEpisode(SCENE, SEED, "Put a potato in the microwave.", "Potato", "Microwave")
+
+
+@pytest.fixture(scope="module")
+def sim():
+    simulator = KitchenSimulator(SCENE, width=96, height=96)
+    yield simulator
+    simulator.close()
+
+
+@pytest.fixture(scope="module")
+def oracle():
+    return OracleAgent()
+
+
+def truth(sim, episode):
+    sim.reset(seed=episode.seed)
+    return iqa_answer(episode, sim.metadata())
+
+
+def test_the_mug_hidden_in_a_closed_cabinet_is_found(sim, oracle):
+    assert truth(sim, MUG) is True
+    cabinet = next(o.parent for o in sim.metadata().objects if o.object_type == "Mug")
+    outcome = oracle.run_episode(sim, None, MUG)
+    assert outcome.answer is True and outcome.status == "goal_reached"
+    mugs = [o for o in outcome.knowledge.objects() if o.object_class == "Mug"]
+    assert [outcome.knowledge.receptacle(m.container).record.instance_id for m in mugs] == [cabinet]
+    assert any(f"openobject" in action for entry in outcome.trace for action in entry["actions"])
+
+
+def test_no_after_checking_every_capable_receptacle(sim, oracle):
+    assert truth(sim, BOWL) is False
+    outcome = oracle.run_episode(sim, None, BOWL)
+    assert outcome.answer is False and outcome.status == "goal_reached"
+    capable = [r for r in outcome.knowledge.receptacles() if can_contain(r.receptacle_class, "Bowl")]
+    assert len(capable) == 9
+    assert all(r.status.checked for r in capable)
+    assert not any(obj.is_open for obj in sim.metadata().objects)
+
+
+def test_counting_gets_the_count(sim, oracle):
+    assert truth(sim, POTATOES) == 3
+    assert oracle.run_episode(sim, None, POTATOES).answer == 3
+
+
+def test_vsp_ends_with_the_object_in_the_target_and_everything_closed(sim, oracle):
+    outcome = oracle.run_episode(sim, None, POTATO_TO_MICROWAVE)
+    assert outcome.status == "goal_reached", outcome.trace
+    assert vsp_success(POTATO_TO_MICROWAVE, sim.metadata())
+
+
+@pytest.mark.parametrize("navigation", ["gt", "mapped"])
+def test_planner_only_answers_with_both_navigators(sim, navigation):
+    outcome = PlannerOnlyAgent(navigation=NavigationConfig(mode=navigation)).run_episode(sim, None, POTATOES)
+    assert outcome.status in ("goal_reached", "impossible")
+    assert isinstance(outcome.answer, int) and 0 <= outcome.answer <= 3
+    assert outcome.length == sim.steps > 0
+    # Every potato it reports is a real one: GT perception has no false positives.
+    found = {o.record.instance_id for o in outcome.knowledge.objects() if o.object_class == "Potato"}
+    assert found <= {o.object_id for o in sim.metadata().objects if o.object_type == "Potato"} | {None}
+
+
+def test_an_episode_survives_a_planner_timeout(sim):
+    outcome = OracleAgent(planner_timeout=1e-3).run_episode(sim, None, MUG)
+    assert outcome.status == "planner_failed"
+    assert "timeout" in outcome.trace[-1]["message"]
+    assert outcome.answer in (True, False)
