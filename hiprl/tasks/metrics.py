@@ -52,7 +52,8 @@ def path_efficiency(record: EpisodeRecord) -> float:
 
 def summarize(records: Sequence[EpisodeRecord], task: str, baseline_accuracy: float | None = None) -> dict:
     """metrics.json's numbers: episodes, accuracy or success, episode_length, spl, sspl,
-    the mean shortest path length and the b used. Means over no episodes, and SPL/SSPL when some l_i is unknown, are None."""
+    the mean shortest path length and the b used. Means over no episodes, SPL/SSPL when
+    some l_i is unknown, and SSPL when b = 1 are None."""
     if task not in TASKS:
         raise ValueError(f"unknown task {task!r}; expected one of {', '.join(TASKS)}")
     b = _baseline(task, baseline_accuracy)
@@ -67,7 +68,8 @@ def summarize(records: Sequence[EpisodeRecord], task: str, baseline_accuracy: fl
         spl = sum(path_efficiency(record) for record in records) / len(records)
         summary["shortest_path_length"] = sum(record.shortest_path_length for record in records) / len(records)
         summary["spl"] = spl
-        summary["sspl"] = (mu - b) / (1 - b) * spl
+        if b < 1:  # a baseline that answers everything right leaves nothing to shift by
+            summary["sspl"] = (mu - b) / (1 - b) * spl
     return summary
 
 
@@ -78,6 +80,6 @@ def _baseline(task: str, baseline_accuracy: float | None) -> float:
         return 0.0
     if baseline_accuracy is None:
         raise ValueError("IQA's SSPL needs the Language Only accuracy as baseline_accuracy")
-    if not 0 <= baseline_accuracy < 1:
-        raise ValueError(f"baseline accuracy must be in [0, 1), got {baseline_accuracy}")
+    if not 0 <= baseline_accuracy <= 1:
+        raise ValueError(f"baseline accuracy must be in [0, 1], got {baseline_accuracy}")
     return float(baseline_accuracy)

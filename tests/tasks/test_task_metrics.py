@@ -37,6 +37,11 @@ def test_a_zero_shortest_path_scores_zero_for_any_longer_successful_path():
     assert summarize([record(True, 5, 0)], "vsp")["spl"] == 0.0
 
 
+def test_a_perfect_baseline_leaves_sspl_undefined():
+    summary = summarize([record(True, 10, 10)], "iqa", baseline_accuracy=1.0)
+    assert summary["spl"] == 1.0 and summary["sspl"] is None
+
+
 def test_empty_and_unknown_shortest_paths_give_none():
     empty = summarize([], "iqa", baseline_accuracy=0.5)
     assert empty["episodes"] == 0 and empty["accuracy"] is None and empty["spl"] is None
@@ -46,7 +51,7 @@ def test_empty_and_unknown_shortest_paths_give_none():
 
 @pytest.mark.parametrize(
     ("task", "baseline", "message"),
-    [("eqa", None, "unknown task"), ("iqa", None, "Language Only"), ("iqa", 1.0, r"\[0, 1\)"), ("vsp", 0.3, "VSP")],
+    [("eqa", None, "unknown task"), ("iqa", None, "Language Only"), ("iqa", 1.5, r"\[0, 1\]"), ("vsp", 0.3, "VSP")],
 )
 def test_bad_arguments_are_one_line_errors(task, baseline, message):
     with pytest.raises(ValueError, match=message):
