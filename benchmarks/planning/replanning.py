@@ -26,23 +26,28 @@ import time
 from pathlib import Path
 
 from hiprl.planning import GotoLocation, PlanStatus, build_problem, get_planner, load_domain
-from hiprl.planning.backends.fast_downward import DEFAULT_SEARCH
+from hiprl.planning.backends.fast_downward import DEFAULT_SEARCH, GREEDY_SEARCH
 from hiprl.planning.examples import example_state, execute
 
 HERE = Path(__file__).resolve().parent
 GOAL = ("iqa_counting", {"object_type": "Mug"})  # the hardest goal: every capable receptacle checked
-ANYTIME = ("let(h,ff(),iterated([lazy_greedy([h],preferred=[h]),lazy_wastar([h],preferred=[h],w=5),"
-           "lazy_wastar([h],preferred=[h],w=3),lazy_wastar([h],preferred=[h],w=2),"
-           "lazy_wastar([h],preferred=[h],w=1)],repeat_last=true))")
-WASTAR1 = "let(h,ff(),eager_wastar([h],preferred=[h],w=1))"
+LAZY_ANYTIME = ("let(h,ff(),iterated([lazy_greedy([h],preferred=[h]),lazy_wastar([h],preferred=[h],w=5),"
+                "lazy_wastar([h],preferred=[h],w=3),lazy_wastar([h],preferred=[h],w=2),"
+                "lazy_wastar([h],preferred=[h],w=1)],repeat_last=true))")
 
-CONFIGS: dict[str, tuple[str, dict]] = {
-    "fd_greedy_fresh": ("fast_downward", dict(search=DEFAULT_SEARCH, reuse_translation=False, reuse_plan=False)),
-    "fd_greedy_cached": ("fast_downward", dict(search=DEFAULT_SEARCH, reuse_plan=False)),
-    "fd_wastar1_cached": ("fast_downward", dict(search=WASTAR1, reuse_plan=False)),
-    "fd_anytime1s_cached": ("fast_downward", dict(search=ANYTIME, search_time=1.0, reuse_plan=False)),
-    "fd_default": ("fast_downward", {}),  # conf/planner/fast_downward.yaml's values
-    "enhsp_hadd_gbfs": ("enhsp", dict(options="-h hadd -s gbfs")),
+#: name -> (backend, options, replans: False runs the cold call only)
+CONFIGS: dict[str, tuple[str, dict, bool]] = {
+    # The starting point: a fresh translator process and one lazy greedy search at every call.
+    "fd_greedy_fresh": ("fast_downward", dict(search=GREEDY_SEARCH, search_time=None, translator="process",
+                                              reuse_translation=False, reuse_plan=False), True),
+    "fd_greedy_cached": ("fast_downward", dict(search=GREEDY_SEARCH, search_time=None, reuse_plan=False), True),
+    "fd_lazy_anytime2s_cached": ("fast_downward", dict(search=LAZY_ANYTIME, search_time=2.0, reuse_plan=False),
+                                 True),
+    "fd_anytime2s_cached": ("fast_downward", dict(search=DEFAULT_SEARCH, search_time=2.0, reuse_plan=False), True),
+    "fd_default": ("fast_downward", {}, True),  # conf/planner/fast_downward.yaml's values
+    # Best-cost reference: the default search with ten times the budget, cold call only.
+    "fd_reference_20s": ("fast_downward", dict(search=DEFAULT_SEARCH, search_time=20.0), False),
+    "enhsp_hadd_gbfs": ("enhsp", dict(options="-h hadd -s gbfs"), True),
 }
 ENHSP_MAX_RECEPTACLES = 20  # ENHSP needs tens of seconds a call beyond this
 
@@ -56,8 +61,9 @@ def default_options() -> dict:
 
 
 def run_kitchen(config: str, receptacles: int, seed: int, steps: int, domain: str, timeout: float) -> dict:
-    backend, options = CONFIGS[config]
-    options = default_options() | {"timeout": timeout} if config == "fd_default" else options | {"timeout": timeout}
+    backend, options, replans = CONFIGS[config]
+    options = (default_options() if config == "fd_default" else options) | {"timeout": timeout}
+    steps = steps if replans else 0
     planner, probe = get_planner(backend, **options), get_planner(backend, **options)
     rng = random.Random(seed)
     state = example_state(receptacles, seed=seed)
@@ -71,7 +77,8 @@ def run_kitchen(config: str, receptacles: int, seed: int, steps: int, domain: st
         if result.status is not PlanStatus.SOLVED or not result.plan:
             break
         if step > 0:  # off-plan: the agent walked to another receptacle instead of the plan's first step
-            probe.solve(domain, problem.text)
+            if step == 1:  # the problem's static part stays the same from here on: warm the probe once
+                probe.solve(domain, problem.text)
             others = sorted({r.location for r in state.receptacles} - {state.agent_location})
             detour = execute(state, GotoLocation("agent0", state.agent_location, rng.choice(others)))
             off = probe.solve(domain, build_problem(detour, GOAL[0], **GOAL[1]).text)

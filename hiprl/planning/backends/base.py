@@ -34,6 +34,18 @@ class ProcessOutcome:
     stopped: bool = False  # stopped at its budget, having produced what was asked
 
 
+def start_process(command: Sequence[str], *, memory_limit_mb: int | None, **popen) -> subprocess.Popen:
+    """A child in its own process group (so that killing the group ends all it started),
+    under an address-space limit."""
+
+    def limit_memory():
+        if memory_limit_mb:
+            limit = memory_limit_mb * 1024 * 1024
+            resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+
+    return subprocess.Popen(command, start_new_session=True, preexec_fn=limit_memory, **popen)
+
+
 def run_process(command: Sequence[str], *, timeout: float, memory_limit_mb: int | None = None,
                 cwd: str | None = None, stdin_path: str | None = None,
                 stop_after: float | None = None, done: Callable[[], bool] | None = None) -> ProcessOutcome:
@@ -44,16 +56,10 @@ def run_process(command: Sequence[str], *, timeout: float, memory_limit_mb: int 
     only runs on to `timeout` while it has not.
     """
 
-    def limit_memory():
-        if memory_limit_mb:
-            limit = memory_limit_mb * 1024 * 1024
-            resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
-
     stdin = open(stdin_path, "rb") if stdin_path else subprocess.DEVNULL
     try:
-        process = subprocess.Popen(command, cwd=cwd, stdin=stdin, stdout=subprocess.PIPE,
-                                   stderr=subprocess.STDOUT, start_new_session=True,
-                                   preexec_fn=limit_memory)
+        process = start_process(command, memory_limit_mb=memory_limit_mb, cwd=cwd, stdin=stdin,
+                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
     except OSError as error:
         return ProcessOutcome(None, "", start_error=f"cannot start {command[0]}: {error.strerror}")
     finally:
@@ -75,22 +81,23 @@ def run_process(command: Sequence[str], *, timeout: float, memory_limit_mb: int 
                         return ProcessOutcome(process.returncode, output.decode(errors="replace"))
                     except subprocess.TimeoutExpired:
                         continue
-                _kill_group(process)
+                kill_group(process)
                 output, _ = process.communicate()
                 return ProcessOutcome(None, output.decode(errors="replace"), stopped=True)
         output, _ = process.communicate(timeout=max(timeout, 0.001))
         return ProcessOutcome(process.returncode, output.decode(errors="replace"))
     except subprocess.TimeoutExpired:
-        _kill_group(process)
+        kill_group(process)
         output, _ = process.communicate()
         return ProcessOutcome(None, output.decode(errors="replace"), timed_out=True)
     except BaseException:  # e.g. KeyboardInterrupt: never leave the planner behind
-        _kill_group(process)
+        kill_group(process)
         process.wait()
         raise
 
 
-def _kill_group(process: subprocess.Popen) -> None:
+def kill_group(process: subprocess.Popen) -> None:
+    """SIGKILL the process and everything in its process group."""
     try:
         os.killpg(process.pid, signal.SIGKILL)
     except ProcessLookupError:

@@ -14,20 +14,37 @@ when that is sound.
 
 from __future__ import annotations
 
+import json
+import os
 import re
+import selectors
+import subprocess
 import sys
 import tempfile
 import time
+import weakref
 from collections import OrderedDict
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
-from hiprl.planning.backends.base import Planner, ProcessOutcome, last_line, package_dir, run_process
+from hiprl.planning.backends.base import (
+    Planner, ProcessOutcome, kill_group, last_line, package_dir, run_process, start_process,
+)
 from hiprl.planning.backends.sas_reuse import SasTask, fluent_predicates, split_problem
 from hiprl.planning.result import PlanResult, PlanStatus
 
-DEFAULT_SEARCH = "lazy_greedy([ff()], preferred=[ff()])"
+#: Anytime: a first plan from greedy search, then weighted A* with falling weights, all guided by
+#: FF and landmark-sum heuristics with preferred operators (benchmarks/planning/README.md: on the
+#: paper's domain this finds routes far cheaper than lazy greedy FF within the same budget).
+DEFAULT_SEARCH = ("let(hlm,landmark_sum(lm_rhw()),let(hff,ff(),iterated(["
+                  "eager_greedy([hff,hlm],preferred=[hff,hlm]),"
+                  "eager_wastar([hff,hlm],preferred=[hff,hlm],w=3),"
+                  "eager_wastar([hff,hlm],preferred=[hff,hlm],w=2),"
+                  "eager_wastar([hff,hlm],preferred=[hff,hlm],w=1)],repeat_last=true)))")
+DEFAULT_SEARCH_TIME = 2.0
+#: The quick, far-from-cheapest search: one lazy greedy run with FF.
+GREEDY_SEARCH = "lazy_greedy([ff()], preferred=[ff()])"
 
 # Exit codes of Fast Downward's translator and search (driver/returncodes.py).
 _UNSOLVABLE = {10, 11}
@@ -58,8 +75,8 @@ class FastDownwardPlanner(Planner):
     name = "fast_downward"
 
     def __init__(self, search: str = DEFAULT_SEARCH, timeout: float = 30.0, memory_limit_mb: int | None = 4096,
-                 search_time: float | None = None, reuse_translation: bool = True, reuse_plan: bool = True,
-                 translate_options: tuple[str, ...] = (), binary: str | None = None):
+                 search_time: float | None = DEFAULT_SEARCH_TIME, reuse_translation: bool = True, reuse_plan: bool = True,
+                 translator: str = "worker", translate_options: tuple[str, ...] = (), binary: str | None = None):
         super().__init__(timeout=timeout, memory_limit_mb=memory_limit_mb)
         if search_time is not None and search_time <= 0:
             raise ValueError(f"search_time must be positive, got {search_time}")
@@ -67,12 +84,17 @@ class FastDownwardPlanner(Planner):
         self.search_time = search_time
         self.reuse_translation = reuse_translation
         self.reuse_plan = reuse_plan
+        if translator not in ("worker", "process"):
+            raise ValueError(f"translator must be 'worker' or 'process', got {translator!r}")
         self.translate_options = tuple(translate_options)
         self.binary = Path(binary) if binary else downward_binary()
         self._translations: OrderedDict[tuple[str, str], _Translation] = OrderedDict()
+        self._worker = _TranslatorWorker(memory_limit_mb) if translator == "worker" else None
 
     def close(self) -> None:
         self._translations.clear()
+        if self._worker:
+            self._worker.stop()
 
     def _solve(self, domain: str, problem: str, timeout: float) -> PlanResult:
         deadline = _Deadline(timeout)
@@ -111,12 +133,25 @@ class FastDownwardPlanner(Planner):
         """Write work_dir/output.sas; the failure it stands for, or None when it worked."""
         (work_dir / "domain.pddl").write_text(domain)
         (work_dir / "problem.pddl").write_text(problem)
-        translated = run_process(
-            [sys.executable, "-m", "fast_downward.translate", "domain.pddl", "problem.pddl",
-             "--sas-file", "output.sas", *self.translate_options],
-            timeout=deadline.left(), memory_limit_mb=self.memory_limit_mb, cwd=str(work_dir))
+        if self._worker:
+            translated = self._worker.translate(
+                dict(domain=str(work_dir / "domain.pddl"), problem=str(work_dir / "problem.pddl"),
+                     sas=str(work_dir / "output.sas"), options=self._translate_options()),
+                timeout=deadline.left())
+        else:
+            translated = run_process(
+                [sys.executable, "-m", "fast_downward.translate", "domain.pddl", "problem.pddl",
+                 "--sas-file", "output.sas", *self._translate_options()],
+                timeout=deadline.left(), memory_limit_mb=self.memory_limit_mb, cwd=str(work_dir))
         self._last_translator_output = translated.output
         return _failure("translator", translated, deadline.total)
+
+    def _translate_options(self) -> list[str]:
+        # A reused task must represent every reachable fact, also those the goal does not need
+        # (a VSP goal ignores `checked`), or a later state could not be told apart from one the
+        # translator proved unreachable.
+        keep = ["--keep-unimportant-variables"] if self.reuse_translation else []
+        return [*keep, *self.translate_options]
 
     def _reuse_plan(self, translation: _Translation, state: list[int]) -> PlanResult | None:
         """The rest of the previous plan, when `state` is where its first step leads."""
@@ -150,6 +185,86 @@ class FastDownwardPlanner(Planner):
                                                                 f"{last_line(searched.output)}")
 
 
+_WORKER_SCRIPT = Path(__file__).with_name("translator_worker.py")
+
+
+class _TranslatorWorker:
+    """The client side of translator_worker.py: a translator process kept between calls.
+
+    It is started when the planner is made (its imports overlap with the
+    caller's work), killed with its process group when a request outlives
+    its timeout, and started afresh on the next request."""
+
+    def __init__(self, memory_limit_mb: int | None):
+        self.memory_limit_mb = memory_limit_mb
+        self._process: subprocess.Popen | None = None
+        self._start()
+
+    def _start(self) -> None:
+        try:
+            self._process = start_process([sys.executable, str(_WORKER_SCRIPT)], memory_limit_mb=self.memory_limit_mb,
+                                          stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+        except OSError:
+            self._process = None
+            return
+        weakref.finalize(self, _end_process, self._process)
+
+    def translate(self, request: dict, timeout: float) -> ProcessOutcome:
+        if self._process is None or self._process.poll() is not None:
+            self._start()
+        if self._process is None:
+            return ProcessOutcome(None, "", start_error=f"cannot start {sys.executable} {_WORKER_SCRIPT.name}")
+        try:
+            self._process.stdin.write((json.dumps(request) + "\n").encode())
+            self._process.stdin.flush()
+        except BrokenPipeError:
+            return self._died()
+        reply = _read_line(self._process.stdout, timeout)
+        if reply is None:
+            self.stop()
+            return ProcessOutcome(None, "", timed_out=True)
+        if not reply:
+            return self._died()
+        message = json.loads(reply)
+        return ProcessOutcome(message["code"], message["output"])
+
+    def _died(self) -> ProcessOutcome:
+        code = self._process.wait()
+        self._process = None
+        return ProcessOutcome(code, f"translator worker ended (exit {code})")
+
+    def stop(self) -> None:
+        if self._process is not None:
+            _end_process(self._process)
+            self._process = None
+
+
+def _end_process(process: subprocess.Popen) -> None:
+    if process.poll() is None:
+        kill_group(process)
+    process.wait()
+    for stream in (process.stdin, process.stdout):
+        if stream:
+            stream.close()
+
+
+def _read_line(stream, timeout: float) -> bytes | None:
+    """One line from a pipe within `timeout` seconds: None on timeout, b"" at end of file."""
+    end = time.perf_counter() + timeout
+    data = b""
+    with selectors.DefaultSelector() as selector:
+        selector.register(stream, selectors.EVENT_READ)
+        while not data.endswith(b"\n"):
+            left = end - time.perf_counter()
+            if left <= 0 or not selector.select(left):
+                return None
+            chunk = os.read(stream.fileno(), 1 << 16)
+            if not chunk:
+                return b""
+            data += chunk
+    return data
+
+
 class _Deadline:
     def __init__(self, seconds: float):
         self.total = seconds
@@ -171,7 +286,7 @@ def _failure(stage: str, outcome: ProcessOutcome, timeout: float) -> PlanResult 
     if outcome.timed_out or outcome.returncode in _OUT_OF_TIME:
         return PlanResult(PlanStatus.TIMEOUT, message=f"fast_downward {stage}: no plan within {timeout:g} s")
     code = outcome.returncode
-    if code == 0 or code in _PLAN_FOUND_OUT_OF_RESOURCES:
+    if code == 0 or (stage == "search" and code in _PLAN_FOUND_OUT_OF_RESOURCES):
         return None
     if code in _UNSOLVABLE:
         return PlanResult(PlanStatus.UNSOLVABLE, message=f"fast_downward {stage}: the goal cannot be reached")
