@@ -10,9 +10,10 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 from hiprl.planning import DEFAULT_TIMEOUT, PLANNERS, PlanStatus, get_planner
-from hiprl.planning.pddl import read_text
+from hiprl.planning.pddl import load_domain, load_problem
 from hiprl.planning.sexpr import PddlError
 
 
@@ -25,9 +26,8 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.timeout <= 0:
         parser.error(f"--timeout must be positive, got {args.timeout:g}")
-    try:
-        domain, _ = read_text(args.domain)
-        problem, _ = read_text(args.problem)
+    try:  # read here, so that errors name the files
+        domain, problem = load_domain(Path(args.domain)), load_problem(Path(args.problem))
     except PddlError as error:
         print(error, file=sys.stderr)
         print("; status: error")

@@ -3,8 +3,10 @@
 A call is the translator (Python, `fast_downward.translate`) writing the SAS
 task, then the `downward` search binary reading it. The search configuration
 is Fast Downward's own option string, so any of its searches can be named in
-YAML; `max_time` inside an `iterated(...)` search makes it anytime within a
-time budget, and the cheapest of the plans it wrote is returned.
+YAML. With an anytime search (`iterated(...)`) and `search_time`, the search
+is stopped once the budget is spent and it has found a plan; the cheapest of
+the plans it wrote is returned. (Fast Downward's own `max_time` is checked
+only between search steps and overran budgets several times over here.)
 
 Between replans the translation is kept and only its initial state rewritten
 (`reuse_translation`), and the rest of the previous plan is returned when the
@@ -52,8 +54,6 @@ _OUT_OF_MEMORY = {20, 22}
 _OUT_OF_TIME = {21, 23}
 _PLAN_FOUND_OUT_OF_RESOURCES = {1, 2, 3}
 _SEARCH_INCOMPLETE = 12
-#: Translator messages for a task it simplified away using the initial state: never reused.
-_TRIVIAL_TASK = re.compile(r"Generating unsolvable task|Simplified to empty goal|trivially")
 _CACHED_TRANSLATIONS = 8
 
 
@@ -111,10 +111,10 @@ class FastDownwardPlanner(Planner):
                 failure = self._translate(domain, problem, work_dir, deadline)
                 if failure:
                     return failure
-                output = (work_dir / "output.sas").read_text()
-                if _TRIVIAL_TASK.search(self._last_translator_output):
+                task = SasTask((work_dir / "output.sas").read_text(), atoms)
+                if task.trivial:  # simplified away using this initial state: says nothing about others
                     return self.search_sas(work_dir, deadline)
-                translation = _Translation(SasTask(output, atoms))
+                translation = _Translation(task)
                 self._remember(key, translation)
                 state = translation.task.init
             else:
@@ -143,7 +143,6 @@ class FastDownwardPlanner(Planner):
                 [sys.executable, "-m", "fast_downward.translate", "domain.pddl", "problem.pddl",
                  "--sas-file", "output.sas", *self._translate_options()],
                 timeout=deadline.left(), memory_limit_mb=self.memory_limit_mb, cwd=str(work_dir))
-        self._last_translator_output = translated.output
         return _failure("translator", translated, deadline.total)
 
     def _translate_options(self) -> list[str]:
@@ -158,6 +157,9 @@ class FastDownwardPlanner(Planner):
         task, plan = translation.task, translation.plan
         if not (self.reuse_plan and plan and translation.plan_state is not None):
             return None
+        if translation.plan_state == state:  # asked again before anything was done
+            return PlanResult(PlanStatus.SOLVED, actions=plan, cost=translation.plan_cost,
+                              message="the previous plan (same state)")
         if task.after(translation.plan_state, plan[0]) != state:
             return None
         cost = translation.plan_cost - task.cost(plan[0])

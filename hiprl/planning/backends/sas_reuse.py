@@ -104,6 +104,11 @@ class SasTask:
         self._head = "\n".join(lines[: begin + 1])
         self._tail = "\n".join(lines[end:])
         self.init = [int(v) for v in lines[begin + 1:end]]
+        goal_size = int(lines[lines.index("begin_goal", end) + 1])
+        operator_count = int(lines[lines.index("end_goal", end) + 1])
+        #: The translator simplified the task away (empty goal, or no operator left): that
+        #: used the initial state, so such a task must not be reused for another one.
+        self.trivial = goal_size == 0 or operator_count == 0
         self.value_names: list[list[str]] = []
         self.derived: list[bool] = []
         index = 0
