@@ -5,7 +5,8 @@ Candidates are the known-free cells and headings not visited yet. A
 candidate's gain is the number of unseen cells inside its horizontal field of
 view within `view_range` metres (occlusion ignored: it is an estimate); its
 cost is the primitive steps to get there. It picks the highest
-gain - distance_weight * steps and navigates there, then runs the detector.
+gain - distance_weight * steps and navigates there (looking down at `horizon`,
+which shows floor and counter tops), then runs the detector.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from hiprl.controllers.navigator import Navigator
 from hiprl.controllers.observer import Observer
 from hiprl.controllers.search import AHEAD, HEADINGS, UNREACHABLE, shift_cells, step_distances
 from hiprl.knowledge import FREE, KnowledgeView
-from hiprl.sim.types import GRID_SIZE, AgentPose
+from hiprl.sim.types import GRID_SIZE, HORIZONS, AgentPose
 
 
 def view_offsets(heading: int, half_fov: float, view_range: float) -> list[tuple[int, int]]:
@@ -37,7 +38,10 @@ def view_offsets(heading: int, half_fov: float, view_range: float) -> list[tuple
 
 class Explorer:
     def __init__(self, view: KnowledgeView, actor: Actor, navigator: Navigator, observer: Observer,
-                 view_range: float = 3.0, distance_weight: float = 0.5):
+                 view_range: float = 3.0, distance_weight: float = 0.5, horizon: int = 30):
+        if horizon not in HORIZONS:
+            raise ValueError(f"horizon {horizon} is not one of {HORIZONS}")
+        self.horizon = horizon
         self.view = view
         self.actor = actor
         self.navigator = navigator
@@ -63,7 +67,7 @@ class Explorer:
         score = np.where(candidate, gain - self.distance_weight * steps.astype(float), -np.inf)
         h, a, b = np.unravel_index(int(np.argmax(score)), score.shape)
         i, j = space.frame.cell((int(a), int(b)))
-        return AgentPose(x=i * GRID_SIZE, z=j * GRID_SIZE, rotation=int(h) * 90, horizon=self.actor.pose.horizon)
+        return AgentPose(x=i * GRID_SIZE, z=j * GRID_SIZE, rotation=int(h) * 90, horizon=self.horizon)
 
     def run(self) -> ControllerResult:
         start = self.actor.steps

@@ -163,11 +163,19 @@ class Navigator:
         if pose.horizon not in HORIZONS:
             raise ValueError(f"horizon {pose.horizon} is not one of {HORIZONS}")
         start_steps = self.actor.steps
+        try:
+            result = self._walk_to(pose)
+        finally:
+            self.writer.record_visit(self.actor.pose)
+        return NavigationResult(result[0], self.actor.steps - start_steps, result[1])
+
+    def _walk_to(self, pose: AgentPose) -> tuple[bool, str]:
+        """(arrived, why not) after walking towards `pose`, replanning on the way."""
         for _ in range(self.config.max_replans):
             with self.actor.timed("navigation planning"):
                 path = self.path_to(pose)
             if path is None:
-                return NavigationResult(False, self.actor.steps - start_steps, "no path on the map")
+                return False, "no path on the map"
             if not path:
                 break
             replan = False
@@ -178,7 +186,7 @@ class Navigator:
                 result = self.actor.step(action, modalities=("depth",) if looking else ())
                 if not result.success:
                     if action != "MoveAhead":
-                        return NavigationResult(False, self.actor.steps - start_steps, result.error)
+                        return False, result.error
                     self._mark_blocked(before)
                     replan = True
                     break
@@ -190,12 +198,11 @@ class Navigator:
             if not replan:
                 break
         else:
-            return NavigationResult(False, self.actor.steps - start_steps, "too many replans")
+            return False, "too many replans"
         here = self.actor.pose
         arrived = (here.cell, heading_of(here.rotation), here.horizon) == (
             pose.cell, heading_of(pose.rotation), pose.horizon)
-        self.writer.record_visit(here)
-        return NavigationResult(arrived, self.actor.steps - start_steps, "" if arrived else "stopped short")
+        return arrived, "" if arrived else "stopped short"
 
     def _mark_blocked(self, pose: AgentPose) -> None:
         a, b, h = self.state_of(pose)

@@ -7,10 +7,14 @@ import pytest
 
 from fake_kitchen import FakeKitchen
 from hiprl.controllers import NavigationConfig, OracleAgent, PlannerOnlyAgent
+from hiprl.planning import FastDownwardPlanner
 from hiprl.sim.layout import load_layout
 from hiprl.sim.types import AgentPose
 
 SCENE = "FloorPlan1"
+# Greedy search, run to its first plan: the default planner's anytime budget buys shorter plans
+# at seconds a call, which these tests of behaviour do not need.
+FAST = FastDownwardPlanner(search="lazy_greedy([ff()], preferred=[ff()])", search_time=None)
 
 
 @dataclass(frozen=True)
@@ -55,8 +59,8 @@ def mug_in_cabinet():
 
 
 AGENTS = {
-    "oracle": OracleAgent(),
-    "planner_only_gt": PlannerOnlyAgent(navigation=NavigationConfig(mode="gt")),
+    "oracle": OracleAgent(planner=FAST),
+    "planner_only_gt": PlannerOnlyAgent(planner=FAST, navigation=NavigationConfig(mode="gt")),
 }
 
 
@@ -73,16 +77,19 @@ def test_the_mug_hidden_in_a_closed_cabinet_is_found(mug_in_cabinet):
 
 def test_planner_only_gives_up_on_what_it_has_not_seen_and_the_oracle_does_not():
     # The paper's myopia: a plan can only use what is known, and Planner Only knows only what it saw.
-    apple_counter = receptacle("TableTop", 1)
-    sim = kitchen(Apple_1=apple_counter.object_id)
-    sim.start = apple_counter.opening_pose  # the apple in view, no sink in view
+    fridge = receptacle("Fridge")
+    sim = kitchen(Apple_1=fridge.object_id)  # out of sight until the fridge is opened
     task = Task(SCENE, 0, "Put an apple in the sink.", "Apple", "Sink")
     planner_only = AGENTS["planner_only_gt"].run_episode(sim, None, task)
     assert planner_only.status == "impossible"
-    assert planner_only.length == 12 + 2  # it turned through the scan (12 turns, 2 horizon changes)
+    # It turned through the scan's stops looking for a plan: 12 turns, at the start's horizon
+    # first, then at the scan's other horizons.
+    horizons = [START.horizon] + [h for h in (30, 0, -30) if h != START.horizon]
+    looks = sum(abs(a - b) // 30 for a, b in zip(horizons, horizons[1:]))
+    assert planner_only.length == 12 + looks
     oracle = AGENTS["oracle"].run_episode(sim, None, task)
     assert oracle.status == "goal_reached" and sim.where["Apple|1"] == SINK.object_id
-    # So the oracle's length l_i is no bound on Planner Only's: facing the right cabinet, Planner
+    # The oracle's length l_i is no bound on Planner Only's, though: facing the right cabinet, Planner
     # Only opens it at once while the oracle plans a search of everything it knows. As in the
     # paper, whose shortest-path estimate (88.7) exceeds Planner Only's length with GT navigation (57.0).
 
@@ -90,7 +97,7 @@ def test_planner_only_gives_up_on_what_it_has_not_seen_and_the_oracle_does_not()
 def test_no_is_answered_after_every_capable_receptacle_was_checked():
     sim = kitchen(Apple_1=COUNTER.object_id)
     question = Question(SCENE, 0, "Is there a mug in the room?", "existence", "Mug", None, False)
-    outcome = OracleAgent().run_episode(sim, None, question)
+    outcome = OracleAgent(planner=FAST).run_episode(sim, None, question)
     assert outcome.answer is False and outcome.status == "goal_reached"
     from hiprl.ontology import can_contain
     capable = [r for r in outcome.knowledge.receptacles() if can_contain(r.receptacle_class, "Mug")]
@@ -103,14 +110,14 @@ def test_counting_gets_the_count():
     others = [receptacle("Cabinet", 1), receptacle("TableTop", 1)]
     sim = kitchen(Bowl_1=CABINET.object_id, Bowl_2=others[0].object_id, Bowl_3=others[1].object_id)
     question = Question(SCENE, 0, "How many bowls are in the room?", "counting", "Bowl", None, 3)
-    assert OracleAgent().run_episode(sim, None, question).answer == 3
+    assert OracleAgent(planner=FAST).run_episode(sim, None, question).answer == 3
 
 
 def test_vsp_ends_with_the_object_in_the_target_and_everything_closed():
     sim = kitchen(Bowl_1=receptacle("Cabinet", 2).object_id)
     fridge = receptacle("Fridge")
     task = Task(SCENE, 0, "Put a bowl in the fridge.", "Bowl", "Fridge")
-    outcome = OracleAgent().run_episode(sim, None, task)
+    outcome = OracleAgent(planner=FAST).run_episode(sim, None, task)
     assert outcome.status == "goal_reached", outcome.trace
     assert sim.where["Bowl|1"] == fridge.object_id and sim.held is None
     assert not sim.opened
@@ -119,7 +126,7 @@ def test_vsp_ends_with_the_object_in_the_target_and_everything_closed():
 def test_a_planner_timeout_is_an_outcome_not_a_crash():
     sim = kitchen(Mug_1=CABINET.object_id)
     question = Question(SCENE, 0, "Is there a mug in the room?", "existence", "Mug", None, True)
-    outcome = OracleAgent(planner_timeout=1e-3).run_episode(sim, None, question)
+    outcome = OracleAgent(planner=FAST, planner_timeout=1e-3).run_episode(sim, None, question)
     assert outcome.status == "planner_failed"
     assert "timeout" in outcome.trace[-1]["message"]
     assert outcome.answer in (True, False)
@@ -128,5 +135,5 @@ def test_a_planner_timeout_is_an_outcome_not_a_crash():
 def test_the_step_budget_ends_an_episode():
     sim = kitchen()
     question = Question(SCENE, 0, "Is there a mug in the room?", "existence", "Mug", None, False)
-    outcome = OracleAgent(max_steps=15).run_episode(sim, None, question)
+    outcome = OracleAgent(planner=FAST, max_steps=15).run_episode(sim, None, question)
     assert outcome.status == "budget_exhausted" and outcome.length == 15 == sim.steps

@@ -4,11 +4,15 @@ mug is in a closed cabinet, there are no bowls, three potatoes, an egg in the mi
 import pytest
 
 from hiprl.controllers import NavigationConfig, OracleAgent, PlannerOnlyAgent
+from hiprl.planning import FastDownwardPlanner
 from hiprl.ontology import can_contain
 from hiprl.sim.kitchen import KitchenSimulator
 from hiprl.tasks import IQAEpisode, VSPEpisode, iqa_answer, vsp_success
 
 SCENE, SEED = "FloorPlan14", 5
+# Greedy search, run to its first plan: the default planner's anytime budget buys shorter plans
+# at seconds a call, which these tests of behaviour do not need.
+FAST = FastDownwardPlanner(search="lazy_greedy([ff()], preferred=[ff()])", search_time=None)
 
 
 def question(text, kind, obj, container=None):
@@ -30,7 +34,7 @@ def sim():
 
 @pytest.fixture(scope="module")
 def oracle():
-    return OracleAgent()
+    return OracleAgent(planner=FAST)
 
 
 def truth(sim, episode):
@@ -71,7 +75,7 @@ def test_vsp_ends_with_the_object_in_the_target_and_everything_closed(sim, oracl
 
 @pytest.mark.parametrize("navigation", ["gt", "mapped"])
 def test_planner_only_answers_with_both_navigators(sim, navigation):
-    outcome = PlannerOnlyAgent(navigation=NavigationConfig(mode=navigation)).run_episode(sim, None, POTATOES)
+    outcome = PlannerOnlyAgent(planner=FAST, navigation=NavigationConfig(mode=navigation)).run_episode(sim, None, POTATOES)
     assert outcome.status in ("goal_reached", "impossible")
     assert isinstance(outcome.answer, int) and 0 <= outcome.answer <= 3
     assert outcome.length == sim.steps > 0
@@ -81,7 +85,7 @@ def test_planner_only_answers_with_both_navigators(sim, navigation):
 
 
 def test_an_episode_survives_a_planner_timeout(sim):
-    outcome = OracleAgent(planner_timeout=1e-3).run_episode(sim, None, MUG)
+    outcome = OracleAgent(planner=FAST, planner_timeout=1e-3).run_episode(sim, None, MUG)
     assert outcome.status == "planner_failed"
     assert "timeout" in outcome.trace[-1]["message"]
     assert outcome.answer in (True, False)

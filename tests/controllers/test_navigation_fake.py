@@ -31,8 +31,12 @@ def explored():
     sim, actor, view, navigator, observer = controllers("mapped")
     Scanner(actor, observer).run()
     explorer = Explorer(view, actor, navigator, observer)
-    results = [explorer.run() for _ in range(4)]
-    return sim, actor, view, results
+    seen = [int(view.space.seen.sum())]
+    results = []
+    for _ in range(4):
+        results.append(explorer.run())
+        seen.append(int(view.space.seen.sum()))
+    return sim, actor, view, (results, seen)
 
 
 def test_scanner_makes_three_turns_and_detects_at_every_stop():
@@ -64,9 +68,10 @@ def test_mapped_free_space_agrees_with_the_true_grid_where_observed(explored):
 
 
 def test_explorer_goes_somewhere_new_and_sees_more(explored):
-    _, _, view, results = explored
+    _, _, view, (results, seen) = explored
     assert results[0].status == "done" and results[0].steps > 0
     assert len({(p.cell, p.rotation) for p in view.space.visited}) >= 3
+    assert seen[-1] > seen[0]  # after a full scan, every exploration that arrives adds views
 
 
 def test_navigator_replans_around_unmapped_obstacles():
