@@ -1,5 +1,20 @@
 """IQA and VSP: episodes per split, question templates and parser, answers and
-success from the true scene, and the paper's metrics."""
+success from the true scene, and the paper's metrics.
+
+    from hiprl.tasks import iqa_episodes, vsp_episodes, parse_question, iqa_answer, vsp_success
+
+    episodes = iqa_episodes("unseen", count=200)   # existence, counting, contains, existence, ...
+    episode = episodes[0]                          # IQAEpisode(scene, seed, question, type, object, container, answer)
+    parse_question(episode.question)               # ParsedQuestion(type, object, container)
+    simulator.reset(episode.seed)                  # (scene, seed) fixes where every object is
+    iqa_answer(episode, simulator.metadata()) == episode.answer
+    tasks = vsp_episodes("unseen", count=200)      # VSPEpisode(scene, seed, task, object, target)
+
+Splits: "train" (FloorPlan6..30), "seen" (the same rooms, other spawn seeds),
+"unseen" (FloorPlan1..5); per question type 25,600 / 800 / 640 questions, VSP
+25,200 / 800 / 640 tasks. Every episode is a pure function of (split, seed,
+index), so asking for the first N generates only N.
+"""
 
 from hiprl.tasks.iqa import IQAEpisode, ParsedQuestion, iqa_answer, iqa_episodes, parse_question
 from hiprl.tasks.metrics import EpisodeRecord, summarize

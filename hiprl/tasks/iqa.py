@@ -12,8 +12,6 @@ from dataclasses import dataclass
 from functools import cache
 from typing import Protocol
 
-import numpy as np
-
 from hiprl.ontology import CAN_CONTAIN, IQUAD_RECEPTACLE_CLASSES, SMALL_OBJECT_CLASSES
 from hiprl.sim.types import SceneMetadata
 from hiprl.tasks import splits
@@ -108,14 +106,12 @@ def iqa_answer(question: Question | str, metadata: SceneMetadata) -> Answer:
     return answer_in(parsed, RoomContents.from_metadata(metadata))
 
 
-def _draw(question_type: str, rng: np.random.Generator, split: splits.Split) -> tuple[str, str, str | None]:
+def _draw(question_type: str, rng: splits.EpisodeRandom, split: splits.Split) -> tuple[str, str, str | None]:
     """(room, object class, container class) of a question, uniformly among sensible ones."""
-    scene = split.rooms[int(rng.integers(len(split.rooms)))]
+    scene = rng.choice(split.rooms)
     if question_type != "contains":
-        return scene, SMALL_OBJECT_CLASSES[int(rng.integers(len(SMALL_OBJECT_CLASSES)))], None
-    pairs = _contains_pairs(scene)
-    object_class, container = pairs[int(rng.integers(len(pairs)))]
-    return scene, object_class, container
+        return scene, rng.choice(SMALL_OBJECT_CLASSES), None
+    return (scene, *rng.choice(_contains_pairs(scene)))
 
 
 @cache
@@ -139,14 +135,13 @@ def _fitting_templates(question_type: str, object_class: str) -> tuple[str, ...]
 def _episode(split: splits.Split, question_type: str, index: int, seed: int) -> IQAEpisode:
     type_code = QUESTION_TYPES.index(question_type)
     target = splits.balanced_choice(ANSWERS[question_type], seed, split.code, type_code, _BALANCE_STREAM, index)
-    rng = splits.episode_rng(seed, split.code, type_code, index)
+    rng = splits.EpisodeRandom(seed, split.code, type_code, index)
     for _ in range(splits.DRAW_TRIES):
         scene, object_class, container = _draw(question_type, rng, split)
         question = ParsedQuestion(question_type, object_class, container)
         spawn_seed = splits.find_seed(rng, split, scene, lambda room: answer_in(question, room) == target)
         if spawn_seed is not None:
-            templates = _fitting_templates(question_type, object_class)
-            text = render(templates[int(rng.integers(len(templates)))], object_class, container)
+            text = render(rng.choice(_fitting_templates(question_type, object_class)), object_class, container)
             return IQAEpisode(scene, spawn_seed, text, question_type, object_class, container, target)
     raise RuntimeError(f"no room in split {split.name!r} gives answer {target!r} to a {question_type} question")
 

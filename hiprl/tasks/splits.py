@@ -12,12 +12,11 @@ their seeds from disjoint pools.
 
 from __future__ import annotations
 
+import random
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import cache, lru_cache
 from typing import TypeVar
-
-import numpy as np
 
 from hiprl.sim.layout import TEST_SCENES, TRAIN_SCENES, load_layout
 from hiprl.sim.spawn import spawn_objects
@@ -88,8 +87,21 @@ def room_contents(scene: str, seed: int) -> RoomContents:
     )
 
 
-def episode_rng(*key: int) -> np.random.Generator:
-    return np.random.default_rng(list(key))
+class EpisodeRandom:
+    """A random stream keyed by integers. It draws only through random.Random.random(),
+    whose sequence for a given seed Python keeps the same across versions."""
+
+    def __init__(self, *key: int):
+        self._random = random.Random(":".join(map(str, key)))
+
+    def below(self, n: int) -> int:
+        return min(int(self._random.random() * n), n - 1)
+
+    def choice(self, options: Sequence[T]) -> T:
+        return options[self.below(len(options))]
+
+    def order(self, n: int) -> tuple[int, ...]:
+        return tuple(sorted(range(n), key=lambda _: self._random.random()))
 
 
 def balanced_choice(values: Sequence[T], *key: int) -> T:
@@ -101,15 +113,15 @@ def balanced_choice(values: Sequence[T], *key: int) -> T:
 
 @lru_cache(maxsize=64)
 def _block_order(size: int, *key: int) -> tuple[int, ...]:
-    return tuple(int(k) for k in episode_rng(*key).permutation(size))
+    return EpisodeRandom(*key).order(size)
 
 
 def find_seed(
-    rng: np.random.Generator, split: Split, scene: str, fits: Callable[[RoomContents], bool]
+    rng: EpisodeRandom, split: Split, scene: str, fits: Callable[[RoomContents], bool]
 ) -> int | None:
     """A spawn seed from the split's pool whose room fits, or None after SEED_TRIES."""
     for _ in range(SEED_TRIES):
-        seed = split.seed_base + int(rng.integers(SEED_POOL_SIZE))
+        seed = split.seed_base + rng.below(SEED_POOL_SIZE)
         if fits(room_contents(scene, seed)):
             return seed
     return None

@@ -72,11 +72,10 @@ def _task_pairs(scene: str) -> tuple[tuple[str, str], ...]:
 
 
 def _episode(split: splits.Split, index: int, seed: int) -> VSPEpisode:
-    rng = splits.episode_rng(seed, split.code, _TASK_CODE, index)
+    rng = splits.EpisodeRandom(seed, split.code, _TASK_CODE, index)
     for _ in range(splits.DRAW_TRIES):
-        scene = split.rooms[int(rng.integers(len(split.rooms)))]
-        pairs = _task_pairs(scene)
-        object_class, target = pairs[int(rng.integers(len(pairs)))]
+        scene = rng.choice(split.rooms)
+        object_class, target = rng.choice(_task_pairs(scene))
         spawn_seed = splits.find_seed(rng, split, scene, lambda room: task_fits(object_class, target, room))
         if spawn_seed is not None:
             return VSPEpisode(scene, spawn_seed, task_text(object_class, target), object_class, target)
