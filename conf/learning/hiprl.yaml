@@ -13,6 +13,7 @@ a3c:
   value_coef: 0.5
   answer_coef: 1.0         # the answer head's cross entropy, on each episode's last state (IQA)
   max_grad_norm: 40.0
+  time_limit_s: null       # seconds of this run's wall time after which it stops with a checkpoint
   checkpoint_every: 200    # hierarchical steps between checkpoints
   log_every: 20            # episodes per learning-curve row
   seed: 0

@@ -12,6 +12,7 @@ a3c:
   value_coef: 0.5
   answer_coef: 1.0
   max_grad_norm: 40.0
+  time_limit_s: null
   checkpoint_every: 2000
   log_every: 20
   seed: 0

@@ -44,8 +44,8 @@ from hiprl.learning.environment import EnvironmentFactory, EpisodeOutcome
 from hiprl.learning.network import MetaControllerNetwork, NetworkConfig, answer_loss, observation_inputs
 from hiprl.learning.vocabulary import Vocabulary
 
-# Indices into the shared counter tensor.
-HIERARCHICAL, ENVIRONMENT, EPISODES, UPDATES = range(4)
+# Indices into the shared counter tensor (STOP is a flag: the trainer asks workers to finish).
+HIERARCHICAL, ENVIRONMENT, EPISODES, UPDATES, STOP = range(5)
 # Indices into each worker's row of the shared per-worker counter tensor.
 WORKER_EPISODES, WORKER_UPDATES = range(2)
 
@@ -63,6 +63,7 @@ class A3CConfig:
     value_coef: float = 0.5
     answer_coef: float = 1.0  # weight of the answer head's cross entropy (IQA)
     max_grad_norm: float = 40.0
+    time_limit_s: float | None = None  # stop (with a checkpoint) after this much training wall time
     checkpoint_every: int = 1000  # learner steps between checkpoints
     log_every: int = 20  # episodes per learning-curve row
     seed: int = 0
@@ -77,6 +78,8 @@ class A3CConfig:
         for name in ("learning_rate", "adam_eps", "max_grad_norm"):
             if getattr(self, name) <= 0:
                 raise ConfigError(f"a3c.{name}={getattr(self, name)}: must be positive")
+        if self.time_limit_s is not None and self.time_limit_s <= 0:
+            raise ConfigError(f"a3c.time_limit_s={self.time_limit_s}: must be positive (or null for no limit)")
         if not 0 <= self.discount <= 1:
             raise ConfigError(f"a3c.discount={self.discount}: must be in [0, 1]")
         if self.device not in ("cpu", "cuda", "auto"):
@@ -126,7 +129,7 @@ class _Shared:
 
     model: MetaControllerNetwork
     optimizer: SharedAdam
-    counters: torch.Tensor  # int64 (4,)
+    counters: torch.Tensor  # int64 (5,)
     worker_counters: torch.Tensor  # int64 (workers, 2)
     lock: Any
     messages: Any
@@ -184,17 +187,15 @@ def _run_worker(worker: int, shared: _Shared, network_config: NetworkConfig, voc
     `after_episode` (in-process training only) lets the trainer log and checkpoint."""
     device = config.worker_device
     env = factory.make_env(worker)
-    if env.map_channels != network_config.map_channels or tuple(env.actions) != network_config.actions:
-        raise ConfigError(
-            f"the environment has actions {list(env.actions)} and {env.map_channels} map channels; "
-            f"the network expects {list(network_config.actions)} and {network_config.map_channels}"
-        )
+    mismatch = network_config.mismatch(env)
+    if mismatch is not None:
+        raise ConfigError(f"the training environment has {mismatch}")
     local = MetaControllerNetwork(network_config).to(device)
     observation = env.reset(factory.episode(worker, int(shared.worker_counters[worker, WORKER_EPISODES])))
     hidden = local.initial_hidden().to(device)
     episode_return = 0.0
 
-    while int(shared.counters[HIERARCHICAL]) < config.total_steps:
+    while int(shared.counters[HIERARCHICAL]) < config.total_steps and not int(shared.counters[STOP]):
         local.load_state_dict(shared.model.state_dict())
         generator = torch.Generator().manual_seed(
             _update_seed(config.seed, worker, int(shared.worker_counters[worker, WORKER_UPDATES]))
@@ -294,7 +295,7 @@ class _Trainer:
         model = MetaControllerNetwork(network_config)
         optimizer = SharedAdam(model.parameters(), config.learning_rate, config.adam_betas, config.adam_eps)
         self.shared = _Shared(
-            model=model, optimizer=optimizer, counters=torch.zeros(4, dtype=torch.int64),
+            model=model, optimizer=optimizer, counters=torch.zeros(5, dtype=torch.int64),
             worker_counters=torch.zeros(config.workers, 2, dtype=torch.int64),
             lock=self.context.Lock() if config.workers > 1 else _NoLock(),
             messages=self.context.Queue() if config.workers > 1 else queue.SimpleQueue(),
@@ -325,6 +326,7 @@ class _Trainer:
         self.shared.model.load_state_dict(contents["model"])
         self.shared.optimizer.load_state_dict(contents["optimizer"])
         self.shared.counters.copy_(contents["counters"])
+        self.shared.counters[STOP] = 0
         self.shared.worker_counters.copy_(contents["worker_counters"])
         self.window = contents["window"]
         self.previous_wall_seconds = contents["wall_seconds"]
@@ -374,8 +376,10 @@ class _Trainer:
         self.window = {"update": [], "episode": []}
 
     def service(self, progress: tqdm | None) -> None:
-        """Log what workers reported and checkpoint when one is due."""
+        """Log what workers reported, checkpoint when one is due, stop at the time limit."""
         self.drain()
+        if self.config.time_limit_s is not None and time.monotonic() - self.started >= self.config.time_limit_s:
+            self.shared.counters[STOP] = 1
         steps = int(self.shared.counters[HIERARCHICAL])
         if steps >= self.next_checkpoint:
             with self.shared.lock:

@@ -39,14 +39,14 @@ class Question:
 
 
 class PaintedKitchen(FakeKitchen):
-    """The stand-in kitchen with an RGB view (its depth as grey), which the network reads."""
+    """The stand-in kitchen with an RGB view, which the network reads: the pose's heading and
+    horizon as a colour (cheap, and it changes as the agent turns)."""
 
     def observe(self, modalities=()):
-        wanted = tuple(modalities)
-        observation = super().observe(wanted + ("depth",) if "rgb" in wanted else wanted)
-        if "rgb" in wanted:
-            grey = (255 * np.clip(observation.depth / 5.0, 0, 1)).astype(np.uint8)
-            observation.rgb = np.repeat(grey[..., None], 3, axis=2)
+        observation = super().observe(tuple(m for m in modalities if m != "rgb"))
+        if "rgb" in modalities:
+            colour = (self.pose.rotation // 90 * 60, (self.pose.horizon + 30) * 2, 128)
+            observation.rgb = np.broadcast_to(np.array(colour, dtype=np.uint8), (24, 24, 3)).copy()
         return observation
 
 
@@ -119,3 +119,79 @@ def test_answers_round_trip_through_the_answer_head_classes():
     for value in (True, False, 0, 1, 2, 3):
         assert answer_value(answer_index(value)) == value
         assert type(answer_value(answer_index(value))) is type(value)
+
+
+COUNTER = next(r for r in load_layout(SCENE).receptacles if r.iquad_type == "TableTop" and r.capacity > 0
+               and r.opening_pose is not None and r.object_id.startswith("CounterTop|-00.08"))
+
+
+@dataclass(frozen=True)
+class MugOnCounterFactory:
+    """The easiest configuration: the agent faces a counter; a mug is on it (yes) or nowhere (no).
+    Knowing the answer takes one look, which the environment's first detection gives."""
+
+    controllers: tuple[str, ...] = ("explorer", "stopper")
+
+    def make_env(self, worker: int) -> HierarchicalEnv:
+        holder: dict[str, PaintedKitchen] = {}
+        episode = EpisodeConfig(max_steps=60, image_size=16,
+                                rewards=RewardConfig(success=1.0, failure=-1.0, time_penalty=0.05))
+        env = HierarchicalEnv(lambda scene: holder["sim"], GroundTruthDetector(), NavigationConfig(mode="gt"),
+                              get_planner("fast_downward"),
+                              HierarchicalConfig(controllers=self.controllers, max_hierarchical_steps=3, episode=episode))
+        reset = env.reset
+
+        def reset_with_room(question: Question):
+            holder["sim"] = PaintedKitchen(SCENE, contents={"Mug|1": COUNTER.object_id} if question.answer else {},
+                                           start=COUNTER.opening_pose)
+            return reset(question)
+
+        env.reset = reset_with_room
+        return env
+
+    def episode(self, worker: int, index: int) -> Question:
+        mug = bool(np.random.default_rng([worker, index]).integers(2))
+        return Question(SCENE, 0, "Is there a mug in the room?", "existence", "Mug", None, mug)
+
+
+def _mean_return(env, choose, episodes) -> float:
+    total = 0.0
+    for question in episodes:
+        observation, done = env.reset(question), False
+        while not done:
+            action, answer = choose(observation)
+            observation, reward, done, _ = env.step(action, answer)
+            total += reward
+    return total / len(episodes)
+
+
+def test_a_tiny_training_run_beats_a_random_policy(tmp_path):
+    from hiprl.learning.a3c import A3CConfig, train
+    from hiprl.learning.network import NetworkConfig
+    from hiprl.learning.policy import load_policy
+    from hiprl.learning.vocabulary import default_vocabulary
+
+    factory = MugOnCounterFactory()
+    env = factory.make_env(0)
+    network = NetworkConfig(actions=env.actions, vocabulary_size=len(default_vocabulary()), map_channels=MAP_CHANNELS,
+                            answer_head=True, feature_dim=env.feature_dim, image_size=16, map_conv_channels=(8,),
+                            image_conv_channels=(8,), word_dim=8, text_dim=8, attention_dim=8, image_gru_dim=8,
+                            hidden_dim=32)
+    config = A3CConfig(total_steps=200, workers=1, rollout_steps=4, learning_rate=5e-3, log_every=10,
+                       checkpoint_every=1000, progress=False)
+    result = train(network, default_vocabulary(), config, factory, tmp_path, task="iqa")
+
+    episodes = [factory.episode(1, i) for i in range(16)]
+    policy = load_policy(result.checkpoint, task="iqa")
+
+    def trained(observation):
+        if observation.features[:len(env.actions)].sum() == 0:  # an episode's first state
+            policy.reset()
+        decision = policy.act(observation)
+        return decision.action, decision.answer
+
+    rng = np.random.default_rng(0)
+    untrained = _mean_return(env, lambda _: (int(rng.integers(len(env.actions))), int(rng.integers(len(ANSWERS)))),
+                             episodes)
+    learned = _mean_return(env, trained, episodes)
+    assert learned > untrained + 0.5, (learned, untrained, result.curve)
