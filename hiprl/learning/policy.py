@@ -51,12 +51,10 @@ class Policy:
 
     def check(self, env: LearningEnv) -> None:
         """A one-line error when the environment offers other actions or map channels than trained on."""
-        if tuple(env.actions) != self.actions or env.map_channels != self.config.map_channels:
-            raise ConfigError(
-                f"the {self.kind} checkpoint was trained with actions {list(self.actions)} and "
-                f"{self.config.map_channels} map channels, but this configuration has {list(env.actions)} and "
-                f"{env.map_channels}: train one for it with `{train_command(self.task, self.kind)}`"
-            )
+        mismatch = self.config.mismatch(env)
+        if mismatch is not None:
+            raise ConfigError(f"this configuration's environment has {mismatch} of the {self.kind} checkpoint: "
+                              f"train one for it with `{train_command(self.task, self.kind)}`")
 
     @torch.no_grad()
     def act(self, observation: MetaObservation) -> Decision:
