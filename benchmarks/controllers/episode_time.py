@@ -1,6 +1,7 @@
 """Episode wall time of the non-learned agents, and where it goes.
 
-    python benchmarks/controllers/episode_time.py --episodes 10 --out benchmarks/controllers/episode_time.json
+    python benchmarks/controllers/episode_time.py --episodes 10 --planner anytime --out benchmarks/controllers/episode_time_anytime.json
+    python benchmarks/controllers/episode_time.py --episodes 10 --planner greedy --out benchmarks/controllers/episode_time_greedy.json
 
 Runs Planner Only (navigation gt and mapped) and the oracle on the first
 unseen-room episodes of each task with GT perception, on one core, and
@@ -21,23 +22,31 @@ from collections import defaultdict
 import numpy as np
 
 from hiprl.controllers import NavigationConfig, OracleAgent, PlannerOnlyAgent
+from hiprl.planning import FastDownwardPlanner
 from hiprl.sim.kitchen import KitchenSimulator
 from hiprl.tasks.task import IQATask, VSPTask
 
+PLANNERS = {
+    # conf/planner/fast_downward.yaml: anytime search, 2 s budget a call
+    "anytime": lambda: FastDownwardPlanner(),
+    # greedy search to the first plan
+    "greedy": lambda: FastDownwardPlanner(search="lazy_greedy([ff()], preferred=[ff()])", search_time=None),
+}
 CONFIGURATIONS = {
-    "planner_only/gt": lambda: PlannerOnlyAgent(navigation=NavigationConfig(mode="gt")),
-    "planner_only/mapped": lambda: PlannerOnlyAgent(navigation=NavigationConfig(mode="mapped")),
-    "oracle": lambda: OracleAgent(),
+    "planner_only/gt": lambda planner: PlannerOnlyAgent(planner=planner, navigation=NavigationConfig(mode="gt")),
+    "planner_only/mapped": lambda planner: PlannerOnlyAgent(planner=planner,
+                                                            navigation=NavigationConfig(mode="mapped")),
+    "oracle": lambda planner: OracleAgent(planner=planner),
 }
 
 
-def run(episodes_per_task: int, size: int) -> dict:
+def run(episodes_per_task: int, size: int, planner: str) -> dict:
     simulators: dict[str, KitchenSimulator] = {}
     results = {}
     for task in (IQATask(), VSPTask()):
         episodes = task.episodes("unseen", count=episodes_per_task, seed=0)
         for name, make in CONFIGURATIONS.items():
-            agent = make()
+            agent = make(PLANNERS[planner]())
             seconds, lengths, plans, successes = [], [], [], []
             by_activity: dict[str, float] = defaultdict(float)
             for episode in episodes:
@@ -73,10 +82,11 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=10, help="episodes per task")
     parser.add_argument("--size", type=int, default=128, help="image width and height")
+    parser.add_argument("--planner", choices=sorted(PLANNERS), default="anytime")
     parser.add_argument("--out", help="write the results here as JSON")
     args = parser.parse_args()
     results = {"machine": platform.processor() or platform.machine(), "image_size": args.size,
-               "configurations": run(args.episodes, args.size)}
+               "planner": args.planner, "configurations": run(args.episodes, args.size, args.planner)}
     if args.out:
         with open(args.out, "w") as stream:
             json.dump(results, stream, indent=2)

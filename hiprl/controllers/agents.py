@@ -68,7 +68,7 @@ class _Episode:
 
     def __init__(self, sim: Any, episode: Any, detector: Detector, navigation: NavigationConfig,
                  planner: Planner, domain_text: str, max_steps: int, planner_timeout: float,
-                 merge_iou: float, replan_every_step: bool, receptacles_known: bool):
+                 merge_iou: float, replan_every_step: bool, prune_problem: bool, receptacles_known: bool):
         self.actor = Actor(sim, max_steps)
         self.actor.reset(episode.seed)
         layout = sim.layout
@@ -89,7 +89,7 @@ class _Episode:
         self.observer = Observer(self.actor, detector, fusion, self.navigator)
         self.planner = PlannerController(view, self.knowledge.claim_interaction(), self.actor, self.navigator,
                                          self.observer, planner, domain_text, timeout=planner_timeout,
-                                         replan_every_step=replan_every_step)
+                                         replan_every_step=replan_every_step, prune=prune_problem)
         self.trace: list[dict[str, Any]] = []
 
     def plan(self) -> PlannerResult:
@@ -113,6 +113,7 @@ class _PlanningAgent:
     planner_timeout: float = 10.0
     merge_iou: float = 0.3
     replan_every_step: bool = False
+    prune_problem: bool = True  # give the planner only what the goal can depend on
 
     def __post_init__(self):
         if self.max_steps < 1:
@@ -126,7 +127,8 @@ class _PlanningAgent:
 
     def _episode(self, sim, episode, detector, navigation, receptacles_known) -> _Episode:
         return _Episode(sim, episode, detector, navigation, self.planner, self._domain_text, self.max_steps,
-                        self.planner_timeout, self.merge_iou, self.replan_every_step, receptacles_known)
+                        self.planner_timeout, self.merge_iou, self.replan_every_step, self.prune_problem,
+                        receptacles_known)
 
 
 @dataclass

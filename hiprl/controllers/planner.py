@@ -7,10 +7,16 @@ action is executed (GotoLocation through the Navigator, the others as
 simulator interactions), the detector runs, the interaction section is
 updated to mirror the domain's effects, and the planner is asked again.
 
+With `prune` on, the problem holds only what the task's goal can depend on
+(objects of its class, the receptacles that could hold them or are its
+target, open receptacles), for the four goal templates of hiprl; others get
+the whole knowledge state.
+
 With `replan_every_step` off, the rest of a plan is kept as long as acting
 went as the domain predicted and the detector learned nothing that changes a
-fact (a new object or receptacle, an object's container): replanning would
-start from the state the plan already expected, so it would only cost time.
+fact the goal depends on (a new object or receptacle, an object's
+container): replanning would start from the state the plan already
+expected, so it would only cost time.
 
 It returns, as a status and never an exception: goal_reached (the goal holds:
 the planner's empty plan), impossible (unsolvable from what is known),
@@ -22,6 +28,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Callable
 
 import numpy as np
 
@@ -29,7 +36,8 @@ from hiprl.controllers.acting import Actor, BudgetExhausted
 from hiprl.controllers.navigator import Navigator
 from hiprl.controllers.observer import Observer
 from hiprl.controllers.search import UNREACHABLE
-from hiprl.knowledge import FREE, InteractionWriter, KnowledgeView, KnownReceptacle
+from hiprl.knowledge import FREE, Goal, InteractionWriter, KnowledgeView, KnownObject, KnownReceptacle
+from hiprl.ontology import can_contain
 from hiprl.planning import (
     CloseObject, GotoLocation, ObjectState, OpenObject, PickupObject, Planner, PlanningProblem,
     PlanningState, PlanStatus, PutObject, ReceptacleState, build_problem,
@@ -37,6 +45,15 @@ from hiprl.planning import (
 from hiprl.sim.types import CAMERA_HEIGHT, GRID_SIZE, HORIZONS, INTERACTION_DISTANCE, AgentPose
 
 PLANNER_STATUSES = ("goal_reached", "impossible", "budget_exhausted", "planner_failed")
+
+#: For each goal template this controller knows the meaning of, which receptacle classes
+#: the goal can depend on besides open receptacles and those holding objects of the class.
+RELEVANT_RECEPTACLES: dict[str, Callable[[str, Goal], bool]] = {
+    "iqa_existence": lambda rclass, goal: can_contain(rclass, goal.object_class),
+    "iqa_counting": lambda rclass, goal: can_contain(rclass, goal.object_class),
+    "iqa_contains": lambda rclass, goal: rclass == goal.receptacle_class,
+    "vsp": lambda rclass, goal: rclass == goal.receptacle_class,
+}
 _FAILED = {PlanStatus.TIMEOUT: "planner_failed", PlanStatus.ERROR: "planner_failed"}
 
 
@@ -94,7 +111,7 @@ class PlannerController:
 
     def __init__(self, view: KnowledgeView, writer: InteractionWriter, actor: Actor, navigator: Navigator,
                  observer: Observer, planner: Planner, domain_text: str, timeout: float = 10.0,
-                 replan_every_step: bool = False, max_plans: int = 400):
+                 replan_every_step: bool = False, max_plans: int = 400, prune: bool = True):
         self.view = view
         self.writer = writer
         self.actor = actor
@@ -105,17 +122,39 @@ class PlannerController:
         self.timeout = timeout
         self.replan_every_step = replan_every_step
         self.max_plans = max_plans
+        self.prune = prune
         self.plans = 0
         self._failure = ""
 
     # --- knowledge -> planning state ------------------------------------------------
 
+    def _relevant(self) -> tuple[Callable[[KnownReceptacle], bool], Callable[[KnownObject], bool]]:
+        """What the goal can depend on, for the goal templates whose meaning is known here;
+        leaving the rest out of the problem keeps it small (grounding grows with locations
+        squared). An open receptacle always matters: every goal wants them all closed."""
+        goal = self.view.goal
+        if not self.prune or goal.template not in RELEVANT_RECEPTACLES:
+            return (lambda _: True), (lambda _: True)
+        wanted = [o for o in self.view.objects() if o.object_class == goal.object_class]
+        containers = {o.container for o in wanted}
+        capable = RELEVANT_RECEPTACLES[goal.template]
+        return ((lambda r: r.status.opened or r.record_id in containers or capable(r.receptacle_class, goal)),
+                (lambda o: o.held or o.object_class == goal.object_class))
+
+    def _facts(self) -> frozenset:
+        """The detected facts a plan rests on: relevant receptacles, and relevant objects
+        with their containers. The plan is kept while these stay as they were."""
+        relevant_receptacle, relevant_object = self._relevant()
+        return frozenset([k.record_id for k in self.view.receptacles() if relevant_receptacle(k)]
+                         + [(k.record_id, k.container) for k in self.view.objects() if relevant_object(k)])
+
     def planning_state(self) -> tuple[PlanningState, dict[str, AgentPose], dict[str, list[str]]]:
         here = self.actor.pose
         poses: dict[tuple, AgentPose] = {_pose_key(here): here}
         located: list[tuple[KnownReceptacle, tuple]] = []
+        relevant_receptacle, relevant_object = self._relevant()
         for known in self.view.receptacles():
-            if known.status.unreachable:
+            if known.status.unreachable or not relevant_receptacle(known):
                 continue
             pose = known.record.interaction_pose or interaction_pose_near(self.view, known)
             if pose is None or not self.navigator.frame.contains(pose.cell):
@@ -142,7 +181,7 @@ class PlannerController:
         included = {r.id for r in receptacles}
         objects = []
         for known in self.view.objects():
-            if known.record_id in self.view.abandoned_objects:
+            if known.record_id in self.view.abandoned_objects or not relevant_object(known):
                 continue
             if known.held or known.container in included:
                 objects.append(ObjectState(id=known.record_id, object_class=known.object_class,
@@ -249,13 +288,13 @@ class PlannerController:
                         return done(_FAILED[result.status], f"{result.status}: {result.message}")
                     if not plan.steps:
                         return done("goal_reached")
-                    revision = self.view.revision[0]
+                    facts = self._facts()
                 action = plan.steps.pop(0)
                 executed.append(action.to_pddl())
                 succeeded = self._execute(action, plan)
                 if not succeeded:
                     failures.append(f"{executed[-1]}: {self._failure}")
-                if not succeeded or self.replan_every_step or self.view.revision[0] != revision:
+                if not succeeded or self.replan_every_step or self._facts() != facts:
                     plan = None
         except BudgetExhausted as stop:
             return done("budget_exhausted", str(stop))
