@@ -68,7 +68,7 @@ class _Episode:
 
     def __init__(self, sim: Any, episode: Any, detector: Detector, navigation: NavigationConfig,
                  planner: Planner, domain_text: str, max_steps: int, planner_timeout: float,
-                 merge_iou: float, replan_every_step: bool, prune_problem: bool, receptacles_known: bool):
+                 merge_iou: float, replan_every_step: bool, receptacles_known: bool, prune_problem: bool = True):
         self.actor = Actor(sim, max_steps)
         self.actor.reset(episode.seed)
         layout = sim.layout
@@ -127,8 +127,8 @@ class _PlanningAgent:
 
     def _episode(self, sim, episode, detector, navigation, receptacles_known) -> _Episode:
         return _Episode(sim, episode, detector, navigation, self.planner, self._domain_text, self.max_steps,
-                        self.planner_timeout, self.merge_iou, self.replan_every_step, self.prune_problem,
-                        receptacles_known)
+                        self.planner_timeout, self.merge_iou, self.replan_every_step, receptacles_known,
+                        self.prune_problem)
 
 
 @dataclass
