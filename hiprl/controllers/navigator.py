@@ -30,6 +30,7 @@ from hiprl.perception.geometry import Intrinsics, backproject
 from hiprl.sim.types import HORIZONS, AgentPose, Observation
 
 NAVIGATION_MODES = ("gt", "mapped")
+SURFACE_NUDGE = 0.03  # metres
 HORIZON_STEP = 30
 
 
@@ -122,7 +123,11 @@ class Navigator:
         depth = observation.depth[::stride, ::stride]
         rows, cols = np.nonzero(np.isfinite(depth) & (depth > 0) & (depth <= self.config.max_range))
         points = backproject(rows * stride, cols * stride, depth[rows, cols], pose, self.intrinsics)
-        a, b, inside = self.frame.indices_of_points(points[:, 0], points[:, 2])
+        # A surface seen belongs to the cell behind it: nudge points away from the camera, so
+        # that a wall standing on a cell boundary falls in the cell beyond the floor.
+        away = points[:, [0, 2]] - (pose.x, pose.z)
+        away *= SURFACE_NUDGE / np.maximum(np.linalg.norm(away, axis=1, keepdims=True), 1e-6)
+        a, b, inside = self.frame.indices_of_points(points[:, 0] + away[:, 0], points[:, 2] + away[:, 1])
         a, b, height = a[inside], b[inside], points[inside, 1]
         seen = np.zeros(self.frame.shape, dtype=bool)
         seen[a, b] = True

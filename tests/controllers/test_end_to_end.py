@@ -89,3 +89,30 @@ def test_an_episode_survives_a_planner_timeout(sim):
     assert outcome.status == "planner_failed"
     assert "timeout" in outcome.trace[-1]["message"]
     assert outcome.answer in (True, False)
+
+
+def test_mapped_free_space_agrees_with_the_true_grid_where_observed(sim):
+    from hiprl.controllers import Actor, Explorer, Navigator, Observer, Scanner
+    from hiprl.knowledge import FREE, OCCUPIED, UNKNOWN, GridFrame, KnowledgeState
+    from hiprl.perception import DetectionFusion, GroundTruthDetector
+
+    actor = Actor(sim, 500)
+    actor.reset(SEED)
+    frame = GridFrame.around(sim.layout.floor, margin=4)
+    knowledge = KnowledgeState(frame)
+    navigator = Navigator(knowledge.view, knowledge.claim_space(), actor, NavigationConfig(mode="mapped"),
+                          sim.intrinsics)
+    observer = Observer(actor, GroundTruthDetector(), DetectionFusion(knowledge.view, knowledge.claim_detections()),
+                        navigator)
+    Scanner(actor, observer).run()
+    explorer = Explorer(knowledge.view, actor, navigator, observer)
+    for _ in range(3):
+        explorer.run()
+    truth, cells = frame.grid_of_cells(sim.layout.floor), knowledge.view.space.cells
+    occupied = cells == OCCUPIED
+    assert occupied.sum() > 50 and (truth[occupied] == OCCUPIED).mean() > 0.95
+    reachable_seen = (truth == FREE) & (cells != UNKNOWN)
+    assert reachable_seen.sum() > 0.6 * (truth == FREE).sum()
+    assert (cells[reachable_seen] == FREE).mean() > 0.95
+    # Not asserted: cells it calls free are reachable. Floor between the furniture and the
+    # reachable grid looks free from depth; a refused MoveAhead marks such a cell occupied.
