@@ -113,16 +113,22 @@ def run_episodes(cfg: DictConfig, episodes: list[Any]) -> list[dict[str, Any]]:
     return [results_by_index[i] for i in range(len(episodes))]
 
 
+def _number(value: float | None, spec: str) -> str:
+    return "n/a" if value is None else format(value, spec)
+
+
 def format_table(metrics: dict[str, Any]) -> str:
+    """The results table printed at the end of a run (undefined values read n/a)."""
     score = "accuracy" if "accuracy" in metrics else "success"
     rows = [
-        (score.capitalize(), f"{100 * metrics[score]:.2f}%"),
-        ("Episode length", f"{metrics['episode_length']:.1f}"),
-        ("SPL", f"{metrics['spl']:.3f}"),
-        ("SSPL", f"{metrics['sspl']:.3f}"),
-        ("Shortest path (mean)", f"{metrics['shortest_path_length']:.1f}"),
+        (score.capitalize(), _number(None if metrics[score] is None else 100 * metrics[score], ".2f") + "%"),
+        ("Episode length", _number(metrics["episode_length"], ".1f")),
+        ("SPL", _number(metrics["spl"], ".3f")),
+        ("SSPL", _number(metrics["sspl"], ".3f")),
+        ("Shortest path (mean)", _number(metrics["shortest_path_length"], ".1f")),
+        ("Baseline accuracy (b)", _number(metrics["baseline_accuracy"], ".3f")),
         ("Episodes", str(metrics["episodes"])),
-        ("Episodes/s", f"{metrics['episodes_per_second']:.2f}"),
+        ("Episodes/s", _number(metrics["episodes_per_second"], ".3f")),
     ]
     title = (f"{metrics['task']} | {metrics['controller']} | perception={metrics['perception']} "
              f"navigation={metrics['navigation']} | split={metrics['split']}")
