@@ -1,9 +1,13 @@
+import os
+import subprocess
+import sys
 from collections import Counter
 
 import pytest
 from task_scenes import obj, scene
 
 from hiprl.ontology import CAN_CONTAIN, OPENABLE_CLASSES
+from hiprl.sim import KitchenSimulator
 from hiprl.sim.layout import TEST_SCENES, TRAIN_SCENES, load_layout
 from hiprl.sim.spawn import spawn_objects
 from hiprl.tasks import QUESTION_TYPES, iqa_answer, iqa_episodes, vsp_episodes, vsp_success
@@ -115,8 +119,6 @@ def test_bad_arguments_are_one_line_errors(call, message):
 
 
 def test_the_simulators_scene_agrees_with_generation():
-    from hiprl.sim import KitchenSimulator
-
     for room in TEST_SCENES:
         simulator = KitchenSimulator(room)
         for episode in [e for e in iqa_episodes("unseen", count=120) if e.scene == room][:3]:
@@ -126,3 +128,13 @@ def test_the_simulators_scene_agrees_with_generation():
             simulator.reset(task.seed)
             assert not vsp_success(task, simulator.metadata())
         simulator.close()
+
+
+def test_generation_does_not_depend_on_the_process(unseen_iqa):
+    script = "from hiprl.tasks import iqa_episodes; print(repr(iqa_episodes('unseen', count=12)))"
+    outputs = {
+        subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True,
+                       env={**os.environ, "PYTHONHASHSEED": hash_seed}).stdout.strip()
+        for hash_seed in ("1", "2")
+    }
+    assert outputs == {repr(unseen_iqa[:12])}
