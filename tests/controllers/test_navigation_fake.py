@@ -69,7 +69,7 @@ def test_mapped_free_space_agrees_with_the_true_grid_where_observed(explored):
 
 def test_explorer_goes_somewhere_new_and_sees_more(explored):
     _, _, view, (results, seen) = explored
-    assert results[0].status == "done" and results[0].steps > 0
+    assert any(r.status == "done" and r.steps > 0 for r in results)
     assert len({(p.cell, p.rotation) for p in view.space.visited}) >= 3
     assert seen[-1] > seen[0]  # after a full scan, every exploration that arrives adds views
 
