@@ -134,14 +134,13 @@ def _build_layout(scene: str) -> RoomLayout:
     poses = json.loads((LAYOUT_DIR / f"{scene}-openable.json").read_text())
     object_types = tuple(json.loads((LAYOUT_DIR / f"{scene}-objects.json").read_text()))
     room = _Room(floor)
+    positions = {object_id: np.array([float(v) for v in object_id.split("|")[1:4]]) for object_id in sorted(poses)}
+    room.set_bounds(list(positions.values()))
     drafts = []
-    for object_id in sorted(poses):
-        fields = object_id.split("|")
-        position = np.array([float(v) for v in fields[1:4]])
+    for object_id, position in positions.items():
         x, z, rotation, horizon = poses[object_id]
         pose = AgentPose(float(x), float(z), int(rotation) % 360, int(horizon))
-        drafts.append(_Draft(object_id, fields[0], position, pose, room.facing(position, pose), np.zeros(6)))
-    room.set_bounds([d.position for d in drafts])
+        drafts.append(_Draft(object_id, object_id.split("|")[0], position, pose, room.facing(position, pose), np.zeros(6)))
     by_class = {}
     for d in drafts:
         by_class.setdefault(d.object_type, []).append(d)
@@ -167,6 +166,7 @@ def _build_layout(scene: str) -> RoomLayout:
     base_units = [d for d in drafts if d.object_type in ("Cabinet", "Drawer") and d.box[4] <= 1.0]
     for d in by_class.get("CounterTop", []):
         d.box = room.counter_box(d, fridges, [b.box for b in base_units])
+    _split_counters(by_class.get("CounterTop", []))
     for d in by_class.get("Sink", []):
         top = room.surface_height(d.position, by_class.get("CounterTop", []), d.position[1] + 0.03)
         d.box = room.fitted(d, width=0.55, depth=0.42, y=(top - 0.2, top), front=0.21)
@@ -181,7 +181,7 @@ def _build_layout(scene: str) -> RoomLayout:
         can = room.garbage_can(drafts)
         if can is not None:
             drafts.append(can)
-    specs = tuple(_spec(d, drafts) for d in drafts)
+    specs = tuple(_spec(d, drafts, floor) for d in drafts)
     x0, z0, x1, z1 = room.bounds
     return RoomLayout(scene, floor, specs, (x0, z0, x1, z1), object_types)
 
@@ -266,16 +266,20 @@ class _Room:
         self.bounds = (float(xs.min()), float(zs.min()), float(xs.max()), float(zs.max()))
 
     def facing(self, position: np.ndarray, pose: AgentPose) -> int:
-        """The rotation the front of a receptacle at `position` faces: towards the nearest floor."""
+        """The rotation the front of a receptacle at `position` faces: the direction in which
+        it spans least from the wall behind it to the reachable floor in front of it (ties:
+        towards the opening pose)."""
         rel = self.floor - position[[0, 2]]
         to_pose = np.array([pose.x - position[0], pose.z - position[2]])
+        x0, z0, x1, z1 = self.bounds
+        wall_behind = {0: position[2] - z0, 90: position[0] - x0, 180: z1 - position[2], 270: x1 - position[0]}
         best, best_key = 0, (math.inf, 0.0)
         for rotation, (dx, dz) in DIRECTIONS.items():
             along = rel[:, 0] * dx + rel[:, 1] * dz
             lateral = np.abs(rel[:, 0] * dz - rel[:, 1] * dx)
             ahead = along[(along > 0) & (lateral <= 0.4)]
             distance = float(ahead.min()) if ahead.size else math.inf
-            key = (round(distance, 3), -float(to_pose @ (dx, dz)))
+            key = (round(distance + min(wall_behind[rotation], 1.5), 3), -float(to_pose @ (dx, dz)))
             if key < best_key:
                 best, best_key = rotation, key
         return best
@@ -394,15 +398,17 @@ class _Room:
             lateral = (box[lateral_axis] + box[lateral_axis + 3]) / 2
         elif anchor is not None:
             lateral = float(np.clip(anchor[lateral_axis], lo, hi))
-        else:  # farthest from the sink along the counter
-            candidates = np.linspace(lo, hi, 21)
-            if avoid:
-                def separation(v: float) -> float:
-                    point = np.array([depth_coord, v] if dx else [v, depth_coord])
-                    return min(float(np.hypot(*(point - a[[0, 2]]))) for a in avoid)
-                lateral = float(max(candidates, key=separation))
-            else:
-                lateral = float(candidates[len(candidates) // 2])
+        else:  # clear of what stands on the counter, farthest from the sink
+            standing = [d.box for kind in ("Sink", "Microwave") for d in by_class.get(kind, [])]
+
+            def separation(v: float) -> tuple[bool, float]:
+                point = np.array([depth_coord, v] if dx else [v, depth_coord])
+                half = np.array([half_depth, half_lateral] if dx else [half_lateral, half_depth])
+                cooktop = np.array([point[0] - half[0], 0.0, point[1] - half[1], point[0] + half[0], 0.0, point[1] + half[1]])
+                clear = not any(_overlaps_floor(cooktop, b) for b in standing)
+                reachable = float(np.hypot(*(self.floor - point).T).min()) <= 1.0
+                return clear and reachable, min((float(np.hypot(*(point - a[[0, 2]]))) for a in avoid), default=0.0)
+            lateral = float(max(np.linspace(lo, hi, 21), key=separation))
         top = float(box[4])
         burners = []
         for i in (-1, 1):
@@ -512,11 +518,26 @@ def _align_with_counter(d: _Draft, counters: list[_Draft]) -> None:
         if not (c.box[0] <= d.position[0] <= c.box[3] and c.box[2] <= d.position[2] <= c.box[5]):
             continue
         counter_front = c.box[axis + 3] if sign > 0 else c.box[axis]
-        if sign > 0 and counter_front - 0.01 > d.box[axis + 3]:
+        if sign > 0 and d.box[axis + 3] < counter_front - 0.01 < d.box[axis + 3] + 0.8:
             d.box[axis + 3] = counter_front - 0.01
-        elif sign < 0 and counter_front + 0.01 < d.box[axis]:
+        elif sign < 0 and d.box[axis] - 0.8 < counter_front + 0.01 < d.box[axis]:
             d.box[axis] = counter_front + 0.01
         return
+
+
+def _split_counters(counters: list[_Draft]) -> None:
+    """Counters that grew into each other meet halfway between their positions, along the
+    axis on which those differ most (a raised bar behind a counter, two runs at a corner)."""
+    for i, a in enumerate(counters):
+        for b in counters[i + 1:]:
+            if not _overlaps_floor(a.box, b.box):
+                continue
+            gap = np.abs(a.position - b.position)[[0, 2]]
+            axis = 0 if gap[0] >= gap[1] else 2
+            low, high = (a, b) if a.position[axis] <= b.position[axis] else (b, a)
+            middle = (low.position[axis] + high.position[axis]) / 2
+            low.box[axis + 3] = min(low.box[axis + 3], middle)
+            high.box[axis] = max(high.box[axis], middle)
 
 
 def _split_rows(drafts: list[_Draft]) -> None:
@@ -553,13 +574,14 @@ FRIDGE_SHELVES = (0.1, 0.55, 1.0, 1.4)  # shelf heights above the fridge's floor
 OPEN_SURFACES = ("CounterTop", "DiningTable", "SideTable", "Shelf")
 OPEN_TOPPED = ("Sink", "GarbageCan")
 DRAWER_SLIDE_FRACTION = 0.8  # of a drawer's depth, how far it slides out when opened
+MAX_DRAWER_TRAVEL = 0.45
 VIEW_MARGIN = 0.9  # slots must project inside this fraction of the image's half-size
 HORIZON_FALLBACKS = (0, 30, -30, 60)
 
 
-def _spec(d: _Draft, drafts: list[_Draft]) -> ReceptacleSpec:
+def _spec(d: _Draft, drafts: list[_Draft], floor: np.ndarray) -> ReceptacleSpec:
     iquad = iquad_class(d.object_type)
-    pose, slots = _pose_and_slots(d, drafts)
+    pose, slots = _pose_and_slots(d, drafts, floor)
     box = d.box
     center = tuple(float(v) for v in (box[:3] + box[3:]) / 2)
     size = tuple(float(v) for v in box[3:] - box[:3])
@@ -567,23 +589,99 @@ def _spec(d: _Draft, drafts: list[_Draft]) -> ReceptacleSpec:
                           len(slots), d.facing, slots, d.placed)
 
 
-def _pose_and_slots(d: _Draft, drafts: list[_Draft]) -> tuple[AgentPose, tuple[tuple[float, float, float], ...]]:
-    """The slots seen from the opening pose (through the opening, once opened). Where the data's
-    horizon sees none of them (e.g. looking up at a shelf below eye level), the first horizon of
-    HORIZON_FALLBACKS that sees some replaces it; where none does, the slot nearest the pose is kept."""
-    if d.object_type == "StoveBurner":
-        return d.pose, ()
-    candidates = _candidate_slots(d, drafts)
-    for horizon in (d.pose.horizon,) + HORIZON_FALLBACKS:
-        pose = replace(d.pose, horizon=horizon)
-        seen = [slot for slot in candidates if _slot_seen(d, pose, np.array(slot))]
-        if seen:
+def _pose_and_slots(d: _Draft, drafts: list[_Draft], floor: np.ndarray) -> tuple[AgentPose, tuple[tuple[float, float, float], ...]]:
+    """The opening pose and the slots seen from it (through the opening, once opened).
+
+    The data's pose is kept where it sees the receptacle and some of its slots. Elsewhere
+    (our inferred boxes differ from AI2-THOR's meshes, e.g. a drawer the data opens from
+    beside it) the first pose that does, trying the data's cell at other horizons first and
+    then the cells nearest to it, each turned towards the receptacle. Where no pose sees a
+    slot, the slot nearest the pose is kept, so every receptacle holds something."""
+    others = np.array([o.box for o in drafts if o is not d and not _contains(o.box, d.position)]).reshape(-1, 6)
+    candidates = [] if d.object_type == "StoveBurner" else _candidate_slots(d, drafts)
+    targets = _target_points(d)
+    for pose in _poses_to_try(d, targets.mean(axis=0), floor):
+        if not _points_seen(pose, targets, others).any():
+            continue
+        through = [slot for slot in candidates if _slot_seen(d, pose, np.array(slot))]
+        seen = [slot for slot, ok in zip(through, _points_seen(pose, np.array(through).reshape(-1, 3) + _slot_offset(d), others)) if ok]
+        if seen or not candidates:
             break
     else:
         pose = d.pose
-        seen = [min(candidates, key=lambda slot: (round(float(np.hypot(slot[0] - pose.x, slot[2] - pose.z)), 3), slot))]
+        seen = candidates[:1]
     seen.sort(key=lambda slot: (round(float(np.hypot(slot[0] - pose.x, slot[2] - pose.z)), 3), slot))
     return pose, tuple(seen[:MAX_CAPACITY])
+
+
+def _contains(box: np.ndarray, point: np.ndarray) -> bool:
+    return bool((box[:3] - 0.01 <= point).all() and (point <= box[3:] + 0.01).all())
+
+
+def _slot_offset(d: _Draft) -> np.ndarray:
+    """Where on an object standing on a slot the eye aims, and the drawer's travel when open."""
+    offset = np.array([0.0, 0.03, 0.0])
+    return offset + drawer_travel(d.box, d.facing) if d.object_type == "Drawer" else offset
+
+
+def _target_points(d: _Draft) -> np.ndarray:
+    """Points of a receptacle of which an opening pose must see one: a 5 x 5 grid over its
+    (closed) front, or over its top for open receptacles."""
+    box = d.box
+    grid = np.linspace(0.1, 0.9, 5)
+    u, v = np.meshgrid(grid, grid)
+    u, v = u.ravel(), v.ravel()
+    lo, hi = box[:3], box[3:]
+    if d.object_type in OPEN_SURFACES + OPEN_TOPPED + ("StoveBurner",):
+        return np.stack([lo[0] + u * (hi[0] - lo[0]), np.full_like(u, hi[1] + 0.01), lo[2] + v * (hi[2] - lo[2])], axis=1)
+    dx, dz = DIRECTIONS[d.facing]
+    ys = lo[1] + v * (hi[1] - lo[1])
+    if dx:
+        x = hi[0] + 0.01 if dx > 0 else lo[0] - 0.01
+        return np.stack([np.full_like(u, x), ys, lo[2] + u * (hi[2] - lo[2])], axis=1)
+    z = hi[2] + 0.01 if dz > 0 else lo[2] - 0.01
+    return np.stack([lo[0] + u * (hi[0] - lo[0]), ys, np.full_like(u, z)], axis=1)
+
+
+def _poses_to_try(d: _Draft, target: np.ndarray, cells: np.ndarray):
+    data = d.pose
+    for horizon in (data.horizon,) + HORIZON_FALLBACKS:
+        yield replace(data, horizon=horizon)
+    distance_to_data = np.hypot(cells[:, 0] - data.x, cells[:, 1] - data.z)
+    for i in np.argsort(distance_to_data, kind="stable")[:60]:
+        x, z = cells[i]
+        vx, vz = target[0] - x, target[2] - z
+        if np.hypot(vx, vz) > INTERACTION_DISTANCE:
+            continue
+        rotation = (90 if vx > 0 else 270) if abs(vx) > abs(vz) else (0 if vz > 0 else 180)
+        for horizon in HORIZON_FALLBACKS:
+            yield AgentPose(float(x), float(z), rotation, horizon)
+
+
+def _points_seen(pose: AgentPose, points: np.ndarray, others: np.ndarray) -> np.ndarray:
+    """Per point (N, 3): in view and reach of the pose, and not behind another receptacle's box."""
+    eye = np.array([pose.x, CAMERA_HEIGHT, pose.z])
+    heading, pitch = math.radians(pose.rotation), math.radians(pose.horizon)
+    forward = np.array([math.sin(heading) * math.cos(pitch), -math.sin(pitch), math.cos(heading) * math.cos(pitch)])
+    right = np.array([math.cos(heading), 0.0, -math.sin(heading)])
+    up = np.array([math.sin(heading) * math.sin(pitch), math.cos(pitch), math.cos(heading) * math.sin(pitch)])
+    rel = points - eye
+    along = rel @ forward
+    limit = math.tan(math.radians(FIELD_OF_VIEW / 2)) * VIEW_MARGIN
+    seen = ((np.hypot(rel[:, 0], rel[:, 2]) <= INTERACTION_DISTANCE - 0.1) & (along > 0.1)
+            & (np.abs(rel @ right) <= limit * along) & (np.abs(rel @ up) <= limit * along))
+    if not seen.any() or not len(others):
+        return seen
+    # segments eye -> point (stopping just short of it) against the boxes: slab test, (N, M)
+    direction = rel[seen][:, None, :] * 0.98
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t1 = (others[None, :, :3] - eye) / direction
+        t2 = (others[None, :, 3:] - eye) / direction
+    t_near = np.nanmax(np.minimum(t1, t2), axis=2)
+    t_far = np.nanmin(np.maximum(t1, t2), axis=2)
+    blocked = ((t_near < t_far) & (t_far > 0) & (t_near < 1)).any(axis=1)
+    seen[np.flatnonzero(seen)[blocked]] = False
+    return seen
 
 
 def _candidate_slots(d: _Draft, drafts: list[_Draft]) -> list[tuple[float, float, float]]:
@@ -624,28 +722,15 @@ def drawer_travel(d_box: np.ndarray, facing: int) -> np.ndarray:
     """THOR displacement of an opened drawer of this box."""
     dx, dz = DIRECTIONS[facing]
     depth = (d_box[3] - d_box[0]) if dx else (d_box[5] - d_box[2])
-    return DRAWER_SLIDE_FRACTION * depth * np.array([dx, 0.0, dz])
+    return min(DRAWER_SLIDE_FRACTION * depth, MAX_DRAWER_TRAVEL) * np.array([dx, 0.0, dz])
 
 
 def _slot_seen(d: _Draft, pose: AgentPose, slot: np.ndarray) -> bool:
-    """Whether a small object on `slot` is in the view of `pose`, within reach, and (for boxed
-    receptacles, opened) seen through the receptacle's opening rather than through its walls."""
+    """Whether an object on `slot` of a boxed or open-topped receptacle (opened) is seen
+    through its opening rather than through its walls."""
     box = d.box
-    target = slot + (0.0, 0.03, 0.0)
-    if d.object_type == "Drawer":
-        target = target + drawer_travel(box, d.facing)
+    target = slot + _slot_offset(d)
     eye = np.array([pose.x, CAMERA_HEIGHT, pose.z])
-    if float(np.hypot(target[0] - eye[0], target[2] - eye[2])) > INTERACTION_DISTANCE - 0.1:
-        return False
-    heading, pitch = math.radians(pose.rotation), math.radians(pose.horizon)
-    forward = np.array([math.sin(heading) * math.cos(pitch), -math.sin(pitch), math.cos(heading) * math.cos(pitch)])
-    right = np.array([math.cos(heading), 0.0, -math.sin(heading)])
-    up = np.cross(forward, right)
-    rel = target - eye
-    along = float(rel @ forward)
-    limit = math.tan(math.radians(FIELD_OF_VIEW / 2)) * VIEW_MARGIN
-    if along <= 0.1 or abs(float(rel @ right)) / along > limit or abs(float(rel @ up)) / along > limit:
-        return False
     if d.object_type in OPEN_SURFACES:
         return True
     dx, dz = DIRECTIONS[d.facing]

@@ -25,7 +25,7 @@ import numpy as np
 from dm_control import mjcf
 
 from hiprl.ontology import SMALL_OBJECT_CLASSES
-from hiprl.sim.layout import (DIRECTIONS, DRAWER_SLIDE_FRACTION, FRIDGE_SHELVES, HEAD_HEIGHT, RoomLayout, ReceptacleSpec,
+from hiprl.sim.layout import (DIRECTIONS, FRIDGE_SHELVES, HEAD_HEIGHT, RoomLayout, ReceptacleSpec,
                               drawer_travel)
 from hiprl.sim.spawn import MAX_PER_CLASS, OBJECT_SIZES
 
@@ -222,8 +222,8 @@ def _receptacle(world, body_name: str, spec: ReceptacleSpec, layout: RoomLayout)
     elif kind == "Drawer":
         panel(body, (-w, -d, h - PANEL), (w, d - PANEL, h), COLOURS["base"])  # housing lid
         tray = body.add("body", name=f"{body_name}_door", pos=(0, 0, 0))
-        tray.add("joint", name=f"{body_name}_joint", type="slide", axis=(0, 1, 0),
-                 range=(0, DRAWER_SLIDE_FRACTION * 2 * d))
+        travel = float(np.abs(drawer_travel(np.array(spec.box_min + spec.box_max), spec.facing)).sum())
+        tray.add("joint", name=f"{body_name}_joint", type="slide", axis=(0, 1, 0), range=(0, travel))
         top = h - PANEL - 0.005
         panel(tray, (-w + PANEL, -d, -h), (w - PANEL, d - PANEL, -h + PANEL), COLOURS["interior"])  # bottom
         panel(tray, (-w + PANEL, -d, -h), (-w + 2 * PANEL, d - PANEL, top))
