@@ -4,8 +4,11 @@ Locations are the agent's pose and the interaction poses of the known
 receptacles (receptacles sharing a pose share a location); distances are
 primitive-step path lengths on the current free-space map. The first plan
 action is executed (GotoLocation through the Navigator, the others as
-simulator interactions), the detector runs, the interaction section is
-updated to mirror the domain's effects, and the planner is asked again.
+simulator interactions), the detector runs where the paper runs it (when
+navigation ends, unless the plan opens a door there next: the view with it
+open, from the same pose, follows; and after opening), the interaction
+section is updated to mirror the domain's effects, and the planner is asked
+again.
 
 With `prune` on, the problem holds only what the task's goal can depend on
 (objects of its class, the receptacles that could hold them or are its
@@ -209,14 +212,13 @@ class PlannerController:
 
     # --- acting -------------------------------------------------------------------------
 
-    def _look(self) -> None:
-        self.observer.look()
-
     def _execute(self, action, plan: _Plan) -> bool:
         """Carry out one plan action; update the interaction section as the domain says."""
         if isinstance(action, GotoLocation):
             result = self.navigator.go_to(plan.locations[action.end])
-            self._look()
+            opening_next = bool(plan.steps) and isinstance(plan.steps[0], OpenObject) and result.arrived
+            if not opening_next:  # else the view with the door open, from this same pose, comes next
+                self.observer.look()
             self._failure = result.reason
             for receptacle_id in plan.receptacles_at.get(action.end, []):
                 if not result.arrived:
@@ -237,7 +239,7 @@ class PlannerController:
             self._failure = step.error
             if isinstance(action, OpenObject) and step.success:
                 self.writer.set_status(action.receptacle, opened=True, checked=True)
-                self._look()
+                self.observer.look()
             elif isinstance(action, CloseObject) and step.success:
                 self.writer.set_status(action.receptacle, opened=False)
             elif isinstance(action, PutObject) and step.success:
