@@ -228,7 +228,9 @@ def _run_worker(worker: int, shared: _Shared, network_config: NetworkConfig, voc
         torch.nn.utils.clip_grad_norm_(local.parameters(), config.max_grad_norm)
         with shared.lock:
             for shared_param, local_param in zip(shared.model.parameters(), local.parameters()):
-                shared_param.grad = local_param.grad.detach().cpu().clone()
+                # The answer head has no gradient in a rollout that did not end an episode.
+                grad = local_param.grad
+                shared_param.grad = None if grad is None else grad.detach().cpu().clone()
             shared.optimizer.step()
             shared.counters[HIERARCHICAL] += len(steps)
             shared.counters[ENVIRONMENT] += environment_steps

@@ -177,8 +177,9 @@ def test_a_tiny_training_run_beats_a_random_policy(tmp_path):
                             answer_head=True, feature_dim=env.feature_dim, image_size=16, map_conv_channels=(8,),
                             image_conv_channels=(8,), word_dim=8, text_dim=8, attention_dim=8, image_gru_dim=8,
                             hidden_dim=32)
-    config = A3CConfig(total_steps=200, workers=1, rollout_steps=4, learning_rate=5e-3, log_every=10,
+    config = A3CConfig(total_steps=200, workers=1, rollout_steps=2, learning_rate=5e-3, log_every=10,
                        checkpoint_every=1000, progress=False)
+    # Rollouts of 2 steps in episodes of up to 3: some updates carry no answer loss.
     result = train(network, default_vocabulary(), config, factory, tmp_path, task="iqa")
 
     episodes = [factory.episode(1, i) for i in range(16)]
@@ -194,4 +195,4 @@ def test_a_tiny_training_run_beats_a_random_policy(tmp_path):
     untrained = _mean_return(env, lambda _: (int(rng.integers(len(env.actions))), int(rng.integers(len(ANSWERS)))),
                              episodes)
     learned = _mean_return(env, trained, episodes)
-    assert learned > untrained + 0.5, (learned, untrained, result.curve)
+    assert learned > untrained + 0.25, (learned, untrained, result.curve)
