@@ -36,14 +36,15 @@ def _turns(h: int, goal_h: int) -> int:
 def astar(traversable: np.ndarray, start: State, goal: State) -> list[str] | None:
     """The shortest action sequence from `start` to `goal`, or None when there is none.
 
-    Both ends must be traversable cells. The heuristic (cells apart, plus the
+    The goal must be a traversable cell; the start need not be (the agent stands
+    there, whatever the map says). The heuristic (cells apart, plus the
     turns still needed once there) never overestimates, so the path is shortest.
     """
     shape = traversable.shape
     for name, (a, b, _) in (("start", start), ("goal", goal)):
         if not (0 <= a < shape[0] and 0 <= b < shape[1]):
             raise ValueError(f"{name} cell {(a, b)} is outside the map {shape}")
-    if not traversable[start[0], start[1]] or not traversable[goal[0], goal[1]]:
+    if not traversable[goal[0], goal[1]]:
         return None
 
     def heuristic(state: State) -> int:
@@ -90,14 +91,14 @@ def shift_cells(array: np.ndarray, da: int, db: int) -> np.ndarray:
 
 def step_distances(traversable: np.ndarray, starts: list[State]) -> np.ndarray:
     """(len(starts), HEADINGS, nx, nz) int32 primitive-step distances from each start
-    to every state; UNREACHABLE where there is no path."""
+    to every state; UNREACHABLE where there is no path. Like `astar`, paths may leave
+    a start on a blocked cell but never enter one."""
     traversable = np.asarray(traversable, dtype=bool)
     n = len(starts)
     dist = np.full((n, HEADINGS) + traversable.shape, UNREACHABLE, dtype=np.int32)
     frontier = np.zeros(dist.shape, dtype=bool)
     for i, (a, b, h) in enumerate(starts):
-        if traversable[a, b]:
-            frontier[i, h, a, b] = True
+        frontier[i, h, a, b] = True  # a start is where someone stands, whatever the map says
     reached = frontier.copy()
     step = 0
     while frontier.any():
