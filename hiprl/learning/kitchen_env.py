@@ -82,8 +82,10 @@ class KitchenEpisodeEnv:
         self.episode = episode
         self.sim = self.simulator_for(episode.scene)
         c = self.config
-        self.run = _Episode(self.sim, episode, self.detector, self.navigation, self.planner, self.domain_text,
-                            c.max_steps, c.planner_timeout, c.merge_iou, c.replan_every_step, receptacles_known=False)
+        self.run = _Episode(self.sim, episode, detector=self.detector, navigation=self.navigation,
+                            planner=self.planner, domain_text=self.domain_text, max_steps=c.max_steps,
+                            planner_timeout=c.planner_timeout, merge_iou=c.merge_iou,
+                            replan_every_step=c.replan_every_step, receptacles_known=False)
         self.run.observer.look()  # the detector sees the first view, as Planner Only's does
 
     @property
