@@ -23,9 +23,11 @@ Rules (AI2-THOR's):
   drawn) until put. Every primitive action, failed or not, is one step.
 
 Observations render only the modalities asked for; a step with modalities=()
-renders nothing and costs microseconds. Depth and segmentation come from ray
-casting (`seg_backend="raycast"`, the default: no OpenGL needed) or from the
-OpenGL renderer (`"gl"`); RGB always from the OpenGL renderer (MUJOCO_GL=egl).
+renders nothing and costs microseconds. Depth and segmentation come from the
+OpenGL renderer (`seg_backend="gl"`, the default: one frame gives both) or from
+ray casting with mj_multiRay (`"raycast"`: no OpenGL, but 10 to 20 times slower on
+these rooms, see benchmarks/sim); RGB always from the OpenGL renderer
+(MUJOCO_GL=egl, Mesa's software EGL where there is no GPU).
 """
 
 from __future__ import annotations
@@ -45,7 +47,7 @@ from hiprl.sim.spawn import OBJECT_SIZES, SpawnedObject, spawn_objects, start_po
 from hiprl.sim.types import (ACTIONS, CAMERA_HEIGHT, GRID_SIZE, HORIZONS, INTERACTION_DISTANCE, MODALITIES,
                              ROTATION_STEP, Action, AgentPose, ObjectState, Observation, SceneMetadata, StepResult)
 
-DEFAULT_WIDTH = DEFAULT_HEIGHT = 128
+DEFAULT_WIDTH = DEFAULT_HEIGHT = 64  # benchmarks/sim: ~4x the steps/s of 128 x 128, small objects still seen
 SEG_BACKENDS = ("raycast", "gl")
 
 
@@ -60,7 +62,7 @@ class _SmallObject:
 
 class KitchenSimulator:
     def __init__(self, scene: str = "FloorPlan1", width: int = DEFAULT_WIDTH, height: int = DEFAULT_HEIGHT,
-                 modalities: Sequence[str] = ("depth", "segmentation"), seg_backend: str = "raycast"):
+                 modalities: Sequence[str] = ("depth", "segmentation"), seg_backend: str = "gl"):
         self.layout: RoomLayout = load_layout(scene)
         for name, value in (("width", width), ("height", height)):
             if not isinstance(value, (int, np.integer)) or not 1 <= value <= MAX_RESOLUTION:
