@@ -22,7 +22,7 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
-from hiprl.controllers.acting import Actor
+from hiprl.controllers.acting import Actor, BudgetExhausted
 from hiprl.controllers.answerer import Answer, answer
 from hiprl.controllers.navigator import NavigationConfig, Navigator
 from hiprl.controllers.observer import Observer
@@ -148,11 +148,14 @@ class PlannerOnlyAgent(_PlanningAgent):
             here = run.actor.pose.horizon
             stops = scan_stops(run.actor, (here,) + tuple(h for h in SCAN_HORIZONS if h != here))
             next(stops)  # the first stop is where the agent already looked
-            for _ in stops:
-                run.observer.look()
-                result = run.plan()
-                if result.actions or result.status not in ("goal_reached", "impossible"):
-                    break
+            try:
+                for _ in stops:
+                    run.observer.look()
+                    result = run.plan()
+                    if result.actions or result.status not in ("goal_reached", "impossible"):
+                        break
+            except BudgetExhausted:
+                return run.outcome("budget_exhausted", started)
         return run.outcome(result.status, started)
 
 

@@ -137,3 +137,11 @@ def test_the_step_budget_ends_an_episode():
     question = Question(SCENE, 0, "Is there a mug in the room?", "existence", "Mug", None, False)
     outcome = OracleAgent(planner=FAST, max_steps=15).run_episode(sim, None, question)
     assert outcome.status == "budget_exhausted" and outcome.length == 15 == sim.steps
+
+
+def test_the_step_budget_ends_planner_only_while_it_turns():
+    sim = kitchen(Apple_1=receptacle("Fridge").object_id)
+    task = Task(SCENE, 0, "Put an apple in the sink.", "Apple", "Sink")
+    outcome = PlannerOnlyAgent(planner=FAST, max_steps=3,
+                               navigation=NavigationConfig(mode="gt")).run_episode(sim, None, task)
+    assert outcome.status == "budget_exhausted" and outcome.length == 3 == sim.steps
