@@ -115,6 +115,8 @@ def train_language_only(
     the same episodes and seed give the same weights."""
     if not episodes:
         raise ValueError("Language Only needs at least one training question")
+    if epochs < 1 or batch_size < 1:
+        raise ValueError(f"epochs and batch_size must be at least 1, got {epochs} and {batch_size}")
     threads = torch.get_num_threads()
     torch.set_num_threads(1)  # a model this small only loses time to threads
     try:

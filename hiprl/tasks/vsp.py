@@ -12,7 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import cache
 
-from hiprl.ontology import CAN_CONTAIN, OPENABLE_CLASSES, SINGULAR, SMALL_OBJECT_CLASSES, VSP_TARGET_CLASSES
+from hiprl.ontology import CAN_CONTAIN, SINGULAR, SMALL_OBJECT_CLASSES, VSP_TARGET_CLASSES
 from hiprl.sim.types import SceneMetadata
 from hiprl.tasks import splits
 from hiprl.tasks.contents import RoomContents
