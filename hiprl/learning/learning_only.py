@@ -27,7 +27,7 @@ from hiprl.learning.kitchen_env import EpisodeConfig, KitchenEpisodeEnv
 from hiprl.learning.network import ANSWERS
 from hiprl.perception import Detector
 from hiprl.planning import Planner
-from hiprl.sim.types import ACTIONS, INTERACTION_ACTIONS, SceneMetadata
+from hiprl.sim.types import ACTIONS, INTERACTION_ACTIONS, ObjectState, SceneMetadata
 
 STOP = "Stop"
 PRIMITIVE_ACTIONS: tuple[str, ...] = ACTIONS + (STOP,)
@@ -50,7 +50,7 @@ class LearningOnlyConfig:
         return len(PRIMITIVE_ACTIONS) + 1 + len(ANSWERS) + 2
 
 
-def interaction_target(action: str, metadata: SceneMetadata) -> str | None:
+def interaction_target(action: str, metadata: SceneMetadata) -> ObjectState | None:
     """The object an interaction acts on: the nearest visible one it applies to."""
     held = metadata.held_object
 
@@ -62,7 +62,7 @@ def interaction_target(action: str, metadata: SceneMetadata) -> str | None:
         return obj.is_receptacle and held is not None  # PutObject
 
     candidates = [obj for obj in metadata.objects if obj.visible and obj.object_id != held and applies(obj)]
-    return min(candidates, key=lambda obj: obj.distance).object_id if candidates else None
+    return min(candidates, key=lambda obj: obj.distance) if candidates else None
 
 
 class LearningOnlyEnv(KitchenEpisodeEnv):
@@ -96,10 +96,12 @@ class LearningOnlyEnv(KitchenEpisodeEnv):
             if needs_target and target is None:
                 self.last_success = False  # nothing in view it applies to: no action taken
             else:
-                self.last_success = self.run.actor.step(name, target).success
+                result = self.run.actor.step(name, target.object_id if target is not None else None)
+                self.last_success = result.success
                 acted = 1
                 self.run.observer.look()
-            reward += self._shaping()
+                picked = target if name == "PickupObject" and result.success else None
+                reward += self._shaping(picked)
         self.last_action = name
         info: dict[str, Any] = {"action": name, "primitive_steps": acted}
         done = name == STOP or self.run.actor.remaining <= 0
@@ -109,15 +111,14 @@ class LearningOnlyEnv(KitchenEpisodeEnv):
             reward += self.final_reward(info["outcome"])
         return observation, reward, done, info
 
-    def _shaping(self) -> float:
-        metadata = self.sim.metadata()
+    def _shaping(self, picked: ObjectState | None) -> float:
+        """Bonuses for first seeing an object of the task's class and first picking one up."""
         target_class = self.episode.object
         bonus = 0.0
-        if not self.seen_target and any(o.visible and o.iquad_type == target_class for o in metadata.objects):
+        if not self.seen_target and any(o.visible and o.iquad_type == target_class for o in self.sim.metadata().objects):
             self.seen_target = True
             bonus += self.shaping.object_seen
-        held = metadata.held_object
-        if not self.held_target and held is not None and metadata.object(held).iquad_type == target_class:
+        if not self.held_target and picked is not None and picked.iquad_type == target_class:
             self.held_target = True
             bonus += self.shaping.object_picked_up
         return bonus
