@@ -107,7 +107,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--out", type=Path, default=TEMPLATES_PATH, help="JSON file to write")
     args = parser.parse_args(argv)
     templates = derive_templates(args.questions)
-    args.out.write_text(json.dumps(templates, indent=2) + "\n")
+    provenance = {"source": "IQUAD V1 training questions, hiprl/data/iquad/questions/train (Apache 2.0)",
+                  "made_by": "python -m hiprl.tasks.templates"}
+    args.out.write_text(json.dumps(provenance | templates, indent=2) + "\n")
     print(f"{args.out}: " + ", ".join(f"{len(found)} {kind}" for kind, found in templates.items()))
 
 
