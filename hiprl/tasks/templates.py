@@ -3,7 +3,7 @@
 Each IQUAD question is a template with the object's word (singular or plural,
 from hiprl.ontology) and, for contains questions, the container's word filled
 in. `derive_templates` recovers the templates from IQUAD's CSVs by putting the
-placeholders back; `python -m hiprl.tasks.templates` rewrites the shipped
+placeholders back; `python -m hiprl.tasks.derive_templates` rewrites the shipped
 `hiprl/data/iquad_templates.json` from `hiprl/data/iquad/questions/train`.
 Everything else reads the shipped file through `load_templates`.
 
@@ -13,7 +13,6 @@ them: a template fits an object only when its article fits the object's word.
 
 from __future__ import annotations
 
-import argparse
 import csv
 import gzip
 import json
@@ -99,19 +98,3 @@ def load_templates() -> dict[str, tuple[str, ...]]:
     with open(TEMPLATES_PATH) as file:
         shipped = json.load(file)
     return {question_type: tuple(shipped[question_type]) for question_type in QUESTION_TYPES}
-
-
-def main(argv: list[str] | None = None) -> None:
-    parser = argparse.ArgumentParser(description="Derive IQUAD's question templates from its training CSVs.")
-    parser.add_argument("--questions", type=Path, default=IQUAD_QUESTIONS_DIR, help="folder of IQUAD CSVs")
-    parser.add_argument("--out", type=Path, default=TEMPLATES_PATH, help="JSON file to write")
-    args = parser.parse_args(argv)
-    templates = derive_templates(args.questions)
-    provenance = {"source": "IQUAD V1 training questions, hiprl/data/iquad/questions/train (Apache 2.0)",
-                  "made_by": "python -m hiprl.tasks.templates"}
-    args.out.write_text(json.dumps(provenance | templates, indent=2) + "\n")
-    print(f"{args.out}: " + ", ".join(f"{len(found)} {kind}" for kind, found in templates.items()))
-
-
-if __name__ == "__main__":
-    main()

@@ -2,13 +2,22 @@ import pytest
 
 from hiprl.ontology import IQUAD_RECEPTACLE_CLASSES, SMALL_OBJECT_CLASSES
 from hiprl.tasks import ParsedQuestion, load_templates, parse_question
-from hiprl.tasks.templates import CONTAINER, derive_templates, iquad_rows, render, row_classes, template_fits
+from hiprl.tasks.derive_templates import main as derive_templates_main
+from hiprl.tasks.templates import (
+    CONTAINER, TEMPLATES_PATH, derive_templates, iquad_rows, render, row_classes, template_fits,
+)
 
 
 def test_shipped_templates_are_those_derived_from_iquad():
     derived = derive_templates()
     assert {kind: len(found) for kind, found in derived.items()} == {"existence": 11, "counting": 5, "contains": 16}
     assert {kind: list(found) for kind, found in load_templates().items()} == derived
+
+
+def test_the_derivation_command_rewrites_the_shipped_file_exactly(tmp_path, capsys):
+    derive_templates_main(["--out", str(tmp_path / "templates.json")])
+    assert (tmp_path / "templates.json").read_text() == TEMPLATES_PATH.read_text()
+    assert "11 existence, 5 counting, 16 contains" in capsys.readouterr().out
 
 
 def test_every_iquad_training_question_parses_to_its_row():
