@@ -41,6 +41,7 @@ from hiprl.controllers.observer import Observer
 from hiprl.controllers.search import UNREACHABLE
 from hiprl.knowledge import FREE, Goal, InteractionWriter, KnowledgeView, KnownObject, KnownReceptacle
 from hiprl.ontology import can_contain
+from hiprl.perception import instance_in_box
 from hiprl.planning import (
     CloseObject, GotoLocation, ObjectState, OpenObject, PickupObject, Planner, PlanningProblem,
     PlanningState, PlanStatus, PutObject, ReceptacleState, build_problem,
@@ -212,6 +213,14 @@ class PlannerController:
 
     # --- acting -------------------------------------------------------------------------
 
+    def _target_id(self, record) -> str | None:
+        """The simulator id to act on: the detector's, or else what the current view shows
+        inside the record's box (a learned detector knows no ids)."""
+        if record.instance_id is not None:
+            return record.instance_id
+        observation = self.actor.observe(("segmentation",))
+        return instance_in_box(observation, record.box, self.navigator.intrinsics)
+
     def _execute(self, action, plan: _Plan) -> bool:
         """Carry out one plan action; update the interaction section as the domain says."""
         if isinstance(action, GotoLocation):
@@ -230,12 +239,12 @@ class PlannerController:
             return result.arrived
         if isinstance(action, (OpenObject, CloseObject, PutObject)):
             known = self.view.receptacle(action.receptacle)
-            name = type(action).__name__
-            if known.record.instance_id is None:
+            target = self._target_id(known.record)
+            if target is None:
                 self.writer.set_status(action.receptacle, unreachable=True)
-                self._failure = "no simulator id to act on"
+                self._failure = "nothing of it in view to act on"
                 return False
-            step = self.actor.step(name, known.record.instance_id)
+            step = self.actor.step(type(action).__name__, target)
             self._failure = step.error
             if isinstance(action, OpenObject) and step.success:
                 self.writer.set_status(action.receptacle, opened=True, checked=True)
@@ -252,11 +261,12 @@ class PlannerController:
             return step.success
         if isinstance(action, PickupObject):
             known = self.view.object(action.obj)
-            if known.record.instance_id is None:
+            target = self._target_id(known.record)
+            if target is None:
                 self.writer.abandon_object(action.obj)
-                self._failure = "no simulator id to act on"
+                self._failure = "nothing of it in view to act on"
                 return False
-            step = self.actor.step("PickupObject", known.record.instance_id)
+            step = self.actor.step("PickupObject", target)
             self._failure = step.error
             if step.success:
                 self.writer.pick_up(action.obj)

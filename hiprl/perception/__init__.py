@@ -2,9 +2,9 @@
 
 from hiprl.perception.detector import Detection, Detector, GroundTruthDetector, iquad_class_of_instance
 from hiprl.perception.fusion import DetectionFusion, FusionResult
-from hiprl.perception.geometry import Intrinsics, backproject, camera_axes, project
+from hiprl.perception.geometry import Intrinsics, backproject, camera_axes, instance_in_box, project
 
 __all__ = [
     "Detection", "Detector", "GroundTruthDetector", "iquad_class_of_instance",
-    "DetectionFusion", "FusionResult", "Intrinsics", "backproject", "camera_axes", "project",
+    "DetectionFusion", "FusionResult", "Intrinsics", "backproject", "camera_axes", "instance_in_box", "project",
 ]

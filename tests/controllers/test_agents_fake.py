@@ -145,3 +145,4 @@ def test_the_step_budget_ends_planner_only_while_it_turns():
     outcome = PlannerOnlyAgent(planner=FAST, max_steps=3,
                                navigation=NavigationConfig(mode="gt")).run_episode(sim, None, task)
     assert outcome.status == "budget_exhausted" and outcome.length == 3 == sim.steps
+

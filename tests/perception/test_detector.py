@@ -114,3 +114,12 @@ def test_an_object_inside_a_cabinet_gets_the_cabinet(knowledge):
                       Detection("Bowl", Box3D(cup[1], cup[2]), 1.0, 10, cup[0])])
     bowl = knowledge.view.objects()[0]
     assert knowledge.view.receptacle(bowl.container).receptacle_class == "Cabinet"
+
+
+def test_instance_in_box_names_what_the_view_shows_there():
+    from hiprl.perception import instance_in_box
+    observation = render(scene(COUNTER, MUG), POSE, size=128)
+    assert instance_in_box(observation, Box3D(MUG[1], MUG[2]), intrinsics(128)) == MUG[0]
+    assert instance_in_box(observation, Box3D((-0.9, 0.0, 1.7), (-0.5, 0.9, 2.3)), intrinsics(128)) == COUNTER[0]
+    behind = Box3D((0.0, 0.0, -2.0), (0.1, 0.1, -1.9))
+    assert instance_in_box(observation, behind, intrinsics(128)) is None
