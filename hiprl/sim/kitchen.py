@@ -349,7 +349,7 @@ class KitchenSimulator:
 
     def _renderer(self) -> GLRenderer:
         if self._gl is None:
-            self._gl = GLRenderer(self.model, self._room.geom_instance, MAX_RESOLUTION)
+            self._gl = GLRenderer(self.model, self._room.geom_instance, self.width, self.height)
         return self._gl
 
     def _depth_and_segmentation(self) -> tuple[np.ndarray, np.ndarray]:

@@ -136,6 +136,9 @@ def _visual_settings(root: mjcf.RootElement) -> None:
     # Shadows and multisampling off: they cost ~20x per frame on a software renderer.
     quality = root.visual.quality
     quality.shadowsize, quality.offsamples = 0, 0
+    # Coarse tessellation of round shapes: a software renderer pays per triangle, and the
+    # small objects are a few pixels across.
+    quality.numslices, quality.numstacks, quality.numquads = 10, 5, 1
     glob = getattr(root.visual, "global")
     glob.fovy, glob.offwidth, glob.offheight = 60, MAX_RESOLUTION, MAX_RESOLUTION
     root.visual.headlight.set_attributes(ambient=(0.45, 0.45, 0.45), diffuse=(0.35, 0.35, 0.35), specular=(0, 0, 0))

@@ -77,10 +77,12 @@ class GLRenderer:
     One segmentation pass yields depth too (both come from the same frame), so a step
     asking for depth and segmentation costs one frame, RGB a second one."""
 
-    def __init__(self, model: mujoco.MjModel, geom_instance: np.ndarray, max_size: int):
+    def __init__(self, model: mujoco.MjModel, geom_instance: np.ndarray, width: int, height: int):
         self.model = model
         self.geom_instance = geom_instance.astype(np.int32)
-        self._gl = mujoco.GLContext(max_size, max_size)
+        # An offscreen buffer just the image's size: a software renderer pays per buffer pixel.
+        model.vis.global_.offwidth, model.vis.global_.offheight = width, height
+        self._gl = mujoco.GLContext(width, height)
         self._gl.make_current()
         self._context = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_50)
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, self._context)
