@@ -1,28 +1,48 @@
-"""Whole episodes in a real kitchen with GT perception (FloorPlan14, spawn seed 5: its only
-mug is in a closed cabinet, there are no bowls, three potatoes, an egg in the microwave)."""
+"""Whole episodes in a real kitchen (FloorPlan14: 14 receptacles) with GT perception. Each test
+picks the first spawn seed whose room fits it (only mug in a closed cabinet, no bowl, ...)."""
 
 import pytest
 
 from hiprl.controllers import NavigationConfig, OracleAgent, PlannerOnlyAgent
-from hiprl.planning import FastDownwardPlanner
 from hiprl.ontology import can_contain
+from hiprl.planning import FastDownwardPlanner
 from hiprl.sim.kitchen import KitchenSimulator
+from hiprl.sim.layout import load_layout
+from hiprl.sim.spawn import spawn_objects
 from hiprl.tasks import IQAEpisode, VSPEpisode, iqa_answer, vsp_success
 
-SCENE, SEED = "FloorPlan14", 5
+SCENE = "FloorPlan14"
 # Greedy search, run to its first plan: the default planner's anytime budget buys shorter plans
 # at seconds a call, which these tests of behaviour do not need.
 FAST = FastDownwardPlanner(search="lazy_greedy([ff()], preferred=[ff()])", search_time=None)
+LAYOUT = load_layout(SCENE)
+CLASS = {r.object_id: r.iquad_type for r in LAYOUT.receptacles}
 
 
-def question(text, kind, obj, container=None):
-    return IQAEpisode(SCENE, SEED, text, kind, obj, container, None)
+def seed_where(fits) -> int:
+    """The first spawn seed whose objects (class, IQUAD class of the receptacle) fit."""
+    for seed in range(500):
+        if fits([(o.object_type, CLASS[o.parent]) for o in spawn_objects(LAYOUT, seed)]):
+            return seed
+    raise AssertionError("no seed fits")
 
 
-MUG = question("Is there a mug in the room?", "existence", "Mug")
-BOWL = question("Is there a bowl in the room?", "existence", "Bowl")
-POTATOES = question("How many potatoes are in the room?", "counting", "Potato")
-POTATO_TO_MICROWAVE = VSPEpisode(SCENE, SEED, "Put a potato in the microwave.", "Potato", "Microwave")
+def question(fits, text, kind, obj, container=None):
+    return IQAEpisode(SCENE, seed_where(fits), text, kind, obj, container, None)
+
+
+MUG = question(lambda objs: [r for o, r in objs if o == "Mug"] == ["Cabinet"],
+               "Is there a mug in the room?", "existence", "Mug")
+BOWL = question(lambda objs: all(o != "Bowl" for o, _ in objs), "Is there a bowl in the room?", "existence", "Bowl")
+# Not in the sink: some sink slots cannot be seen from the sink's opening pose (FloorPlan14,
+# seed 0), so no agent could count an object there by looking.
+POTATOES = question(lambda objs: sum(o == "Potato" for o, _ in objs) >= 2 and ("Potato", "Sink") not in objs,
+                    "How many potatoes are in the room?", "counting", "Potato")
+MICROWAVE = next(r for r in LAYOUT.receptacles if r.iquad_type == "Microwave")
+POTATO_TO_MICROWAVE = VSPEpisode(SCENE, seed_where(
+    lambda objs: any(o == "Potato" and r != "Microwave" for o, r in objs)
+    and sum(r == "Microwave" for _, r in objs) < MICROWAVE.capacity),
+    "Put a potato in the microwave.", "Potato", "Microwave")
 
 
 @pytest.fixture(scope="module")
@@ -57,14 +77,15 @@ def test_no_after_checking_every_capable_receptacle(sim, oracle):
     outcome = oracle.run_episode(sim, None, BOWL)
     assert outcome.answer is False and outcome.status == "goal_reached"
     capable = [r for r in outcome.knowledge.receptacles() if can_contain(r.receptacle_class, "Bowl")]
-    assert len(capable) == 9
+    assert len(capable) == sum(can_contain(r.iquad_type, "Bowl") for r in LAYOUT.receptacles) > 5
     assert all(r.status.checked for r in capable)
     assert not any(obj.is_open for obj in sim.metadata().objects)
 
 
 def test_counting_gets_the_count(sim, oracle):
-    assert truth(sim, POTATOES) == 3
-    assert oracle.run_episode(sim, None, POTATOES).answer == 3
+    count = truth(sim, POTATOES)
+    assert count >= 2
+    assert oracle.run_episode(sim, None, POTATOES).answer == count
 
 
 def test_vsp_ends_with_the_object_in_the_target_and_everything_closed(sim, oracle):
@@ -97,7 +118,7 @@ def test_mapped_free_space_agrees_with_the_true_grid_where_observed(sim):
     from hiprl.perception import DetectionFusion, GroundTruthDetector
 
     actor = Actor(sim, 500)
-    actor.reset(SEED)
+    actor.reset(MUG.seed)
     frame = GridFrame.around(sim.layout.floor, margin=4)
     knowledge = KnowledgeState(frame)
     navigator = Navigator(knowledge.view, knowledge.claim_space(), actor, NavigationConfig(mode="mapped"),
