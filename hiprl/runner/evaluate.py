@@ -63,8 +63,10 @@ class EpisodeWorker:
             reference_record = self.task.score(episode, reference, simulator.metadata())
         baseline = self.baseline.run_episode(simulator, self.task, episode)
         baseline_record = self.task.score(episode, baseline, simulator.metadata())
+        row = replace(record, shortest_path_length=reference.length).to_dict()
+        row[self.task.text_field] = row.pop("text")
         return {
-            **replace(record, shortest_path_length=reference.length).to_dict(),
+            **row,
             "status": outcome.status,
             "reference_success": reference_record.success,
             "baseline_success": baseline_record.success,
@@ -149,7 +151,8 @@ def evaluate(cfg: DictConfig) -> dict[str, Any]:
     results = run_episodes(cfg, list(episodes))
     seconds = time.perf_counter() - started
     record_keys = {f.name for f in fields(EpisodeRecord)}
-    records = [EpisodeRecord(**{k: v for k, v in result.items() if k in record_keys}) for result in results]
+    records = [EpisodeRecord(text=result[task.text_field], **{k: v for k, v in result.items() if k in record_keys})
+               for result in results]
     baseline_accuracy = sum(result["baseline_success"] for result in results) / len(results)
     with open(out_dir / "episodes.jsonl", "w") as stream:
         for result in results:

@@ -26,6 +26,7 @@ class IQATask:
     """Interactive Question Answering on IQUAD's question types."""
 
     name: ClassVar[str] = "iqa"
+    text_field: ClassVar[str] = "question"  # episodes.jsonl's key for the episode's words
     question_type: str | None = None  # one of existence, counting, contains; None: all three interleaved
 
     def __post_init__(self) -> None:
@@ -46,6 +47,7 @@ class VSPTask:
     """Visual Semantic Planning: put an object of a class into a receptacle of a class."""
 
     name: ClassVar[str] = "vsp"
+    text_field: ClassVar[str] = "task"
 
     def episodes(self, split: str, count: int | None = None, seed: int = 0) -> list[VSPEpisode]:
         return vsp_episodes(split, count=count, seed=seed)
