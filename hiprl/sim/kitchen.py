@@ -19,8 +19,9 @@ Rules (AI2-THOR's):
   "nothing held", "not a receptacle", "closed", "cannot contain",
   "receptacle full". An action that is not an `Action` with a string name
   raises ValueError (a programming error, not a move in the game).
-- One object is held at a time; a held object leaves the scene (it is not
-  drawn) until put. Every primitive action, failed or not, is one step.
+- One object is held at a time; a held object is not drawn until put (the
+  metadata lists it at the camera, with no parent). Every primitive action,
+  failed or not, is one step.
 
 Observations render only the modalities asked for; a step with modalities=()
 renders nothing and costs microseconds. Depth and segmentation come from the
@@ -168,9 +169,8 @@ class KitchenSimulator:
                                       True, spec.openable, self._open.get(rid, False), False, None,
                                       tuple(contents[rid]), bool(in_reach[index]), _box_distance(eye, lo, hi)))
         for oid, obj in self._objects.items():
-            if obj.parent is None:
-                continue  # held: out of the scene
-            position = self._object_position(obj)
+            # a held object is carried at the camera, not drawn, and has no parent
+            position = self._object_position(obj) if obj.parent is not None else eye
             half = np.array(obj.spawned.size) / 2
             lo, hi = position - half, position + half
             states.append(ObjectState(oid, obj.spawned.object_type, obj.spawned.object_type, tuple(map(float, position)),

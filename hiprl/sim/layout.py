@@ -3,28 +3,42 @@
 The shipped data (`hiprl/data/layouts`, from AI2-THOR via ALFWorld) gives each
 room's reachable floor (0.25 m grid), every receptacle's id (class and 3D
 position) and the agent pose from which it is opened. It gives no sizes, so
-they are inferred here:
+they are inferred here, deterministically:
 
-- A receptacle faces the floor: its front is the axis direction in which the
-  nearest reachable cell lies (within a lateral band), ties broken by the
-  opening pose.
+- Floor: the data's cells; where they fall apart into pieces (FloorPlan29) the
+  fewest cells of IQUAD's older floor for the room that join them are added.
+- Walls stand WALL_MARGIN beyond the outermost floor cell or receptacle position.
+- A receptacle faces the floor: its front is the axis direction with the least
+  depth from the wall behind it to the nearest reachable cell in front of it
+  (ties: towards the opening pose).
 - Each class has a plausible size (cabinet, drawer, fridge, ...). A box stands
-  where the data puts it and is then cut back, on the side that loses the least
-  area, until it keeps FLOOR_CLEARANCE from every reachable cell (the agent's
-  body), so furniture never overlaps reachable floor. Counter tops grow along
-  their wall up to the walls, fridges and the floor.
+  where the data puts it (it contains the data position) and is then cut back,
+  on the side that loses the least area, until it keeps FLOOR_CLEARANCE from
+  every reachable cell (MIN_CLEARANCE where the data puts the receptacle closer),
+  so furniture below head height never overlaps reachable floor.
+- Counter tops grow along their wall up to the walls, fridges and the floor, and
+  over the base cabinets next to them; counters that grow into each other meet
+  halfway. Base cabinets and drawers come flush with the counter over them.
+- Wall cabinets hang with their bottom shelf at eye level (CAMERA_HEIGHT), so
+  what is inside them can be seen when they are open.
 - Cabinet doors and drawers that share a row are split at the midpoint between
   their positions (the two doors of a double cabinet become two side-by-side
   cabinets), drawers stacked at one spot are split vertically.
-- Stove burners (every room lists them, no room gives their position) go on the
-  counter under an over-the-range microwave, else on the longest counter away
-  from the sink. A garbage can missing from the data goes on a free floor spot
-  next to the reachable floor, nearest the sink.
+- Stove burners (every room lists them, no room gives their position): a 2 x 2
+  cooktop on the counter under an over-the-range microwave, else on the longest
+  counter, clear of the sink and microwave, within reach, farthest from the
+  sink. A garbage can missing from the data goes on a free floor spot next to the
+  reachable floor, nearest the sink.
 
 Each receptacle carries the slots (support points, world frame, closed state)
-where small objects may be placed; `capacity` is their number. Slots are kept
-within reach and view of the opening pose, so whatever is spawned in a
-receptacle can be seen from where it is opened.
+where small objects may be placed; `capacity` is their number (at most
+MAX_CAPACITY). Slots are kept only where they are seen from the opening pose,
+through the receptacle's opening once opened, unblocked by other receptacles.
+The opening pose is the data's where it sees the receptacle and some of its
+slots. Elsewhere the data's cell at another horizon (about one in six, mostly
+wall cabinets the data looks up at) or else the nearest cell that does (about
+one in seven: our boxes are not AI2-THOR's meshes, e.g. a drawer the data opens
+from beside it).
 """
 
 from __future__ import annotations
@@ -53,7 +67,6 @@ HEAD_HEIGHT = 1.4  # furniture whose bottom is above this hangs over the floor (
 WALL_MARGIN = 0.3  # walls stand this far beyond the outermost receptacle position
 SLOT_PITCH = 0.2  # spacing of the small-object slots
 MAX_CAPACITY = 8
-STOVE_Y_FALLBACK = 0.95
 
 #: rotation (degrees, 0 faces +z, 90 faces +x) -> unit floor direction (dx, dz)
 DIRECTIONS: dict[int, tuple[int, int]] = {0: (0, 1), 90: (1, 0), 180: (0, -1), 270: (-1, 0)}
@@ -167,6 +180,9 @@ def _build_layout(scene: str) -> RoomLayout:
     for d in by_class.get("CounterTop", []):
         d.box = room.counter_box(d, fridges, [b.box for b in base_units])
     _split_counters(by_class.get("CounterTop", []))
+    surfaces = [d for kind in OPEN_SURFACES for d in by_class.get(kind, [])]
+    for d in by_class.get("Microwave", []):  # a microwave stands on the surface under it
+        _rest_on(d, surfaces)
     for d in by_class.get("Sink", []):
         top = room.surface_height(d.position, by_class.get("CounterTop", []), d.position[1] + 0.03)
         d.box = room.fitted(d, width=0.55, depth=0.42, y=(top - 0.2, top), front=0.21)
@@ -506,6 +522,16 @@ def _cut(box: np.ndarray, position: np.ndarray, rect: np.ndarray, margin: float)
     box = box.copy()
     box[index] = limit
     return box
+
+
+def _rest_on(d: _Draft, surfaces: list[_Draft]) -> None:
+    """Lift or lower a box onto the top of the surface it overlaps near its bottom."""
+    height = d.box[4] - d.box[1]
+    tops = [s.box[4] for s in surfaces
+            if _overlaps_floor(d.box, s.box) and d.box[1] - 0.3 <= s.box[4] <= d.box[4]]
+    if tops:
+        d.box[1] = max(tops)
+        d.box[4] = d.box[1] + height
 
 
 def _align_with_counter(d: _Draft, counters: list[_Draft]) -> None:

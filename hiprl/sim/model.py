@@ -284,26 +284,37 @@ def _counter_fronts(world, layout: RoomLayout) -> None:
     cell = 0.05
     under = [s for s in layout.receptacles
              if s.object_type not in ("CounterTop", "StoveBurner", "Sink") and s.box_min[1] < HEAD_HEIGHT]
+    sinks = [s for s in layout.receptacles if s.object_type == "Sink"]
     for counter in (s for s in layout.receptacles if s.object_type == "CounterTop"):
         lo, hi = np.array(counter.box_min), np.array(counter.box_max)
         if lo[1] < 0.3:
             continue
         dx, _ = DIRECTIONS[counter.facing]
         along = 2 if dx else 0  # the counter's length runs across its facing
+        other = 0 if along == 2 else 2
         n = max(1, int(round((hi[along] - lo[along]) / cell)))
         edges = np.linspace(lo[along], hi[along], n + 1)
         centres = (edges[:-1] + edges[1:]) / 2
-        free = np.ones(n, dtype=bool)
-        for s in under:
-            a, b = np.array(s.box_min), np.array(s.box_max)
-            other = 0 if along == 2 else 2
-            if a[other] < hi[other] and lo[other] < b[other] and a[1] < lo[1]:
-                free &= ~((centres > a[along] - 0.01) & (centres < b[along] + 0.01))
-        for start, stop in _runs(free):
-            box_lo, box_hi = lo.copy(), hi.copy()
-            box_lo[1], box_hi[1] = 0.0, lo[1] - 0.002
-            box_lo[along], box_hi[along] = edges[start], edges[stop]
-            _box(world, box_lo, box_hi, COLOURS["base"])
+
+        def columns(pieces) -> np.ndarray:
+            hit = np.zeros(n, dtype=bool)
+            for s in pieces:
+                a, b = np.array(s.box_min), np.array(s.box_max)
+                if a[other] < hi[other] and lo[other] < b[other] and a[1] < lo[1]:
+                    hit |= (centres > a[along] - 0.01) & (centres < b[along] + 0.01)
+            return hit
+
+        # columns under a sink stop below its basin
+        top = np.full(n, lo[1])
+        for sink in sinks:
+            top[columns([sink])] = min(lo[1], sink.box_min[1])
+        free = ~columns(under)
+        for height in np.unique(top):
+            for start, stop in _runs(free & (top == height)):
+                box_lo, box_hi = lo.copy(), hi.copy()
+                box_lo[1], box_hi[1] = 0.0, height - 0.002
+                box_lo[along], box_hi[along] = edges[start], edges[stop]
+                _box(world, box_lo, box_hi, COLOURS["base"])
 
 
 def _runs(mask: np.ndarray) -> list[tuple[int, int]]:

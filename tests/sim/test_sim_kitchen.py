@@ -133,7 +133,8 @@ def test_pickup_and_put_rules(sim):
     result = sim.step(Action("PickupObject", obj.object_id), ())
     assert result.success and result.observation.held_object == obj.object_id
     assert sim.metadata().held_object == obj.object_id
-    assert obj.object_id not in {o.object_id for o in sim.metadata().objects}  # held: out of the scene
+    held = sim.metadata().object(obj.object_id)
+    assert held.parent is None and not held.visible  # carried, not drawn
     other = next((o for o in sim.metadata().objects if not o.is_receptacle and o.visible), None)
     if other is not None:
         assert sim.step(Action("PickupObject", other.object_id), ()).error == "hands full"
