@@ -64,7 +64,6 @@ class _Detections:
         self.objects: dict[str, ObjectRecord] = {}
         self.receptacles: dict[str, ReceptacleRecord] = {}
         self.ids = itertools.count()
-        self.revision = 0  # bumps when a record appears or an object's container changes
 
 
 class _Interaction:
@@ -73,7 +72,6 @@ class _Interaction:
         self.held: str | None = None
         self.placed: dict[str, str] = {}  # object record id -> receptacle record id it was put in
         self.abandoned: set[str] = set()  # objects the agent tried and failed to pick up
-        self.revision = 0
 
 
 def _read_only(array: np.ndarray) -> np.ndarray:
@@ -161,11 +159,6 @@ class KnowledgeView:
     def goal(self) -> Goal | None:
         return self.__goal[0]
 
-    @property
-    def revision(self) -> tuple[int, int]:
-        """Changes to the facts a plan depends on (detections, interactions); the map is separate."""
-        return self.__detections.revision, self.__interaction.revision
-
 
 class SpaceWriter:
     """The Navigator's section: the free-space map, coverage, visited poses."""
@@ -208,30 +201,21 @@ class DetectionsWriter:
         record_id = f"obj{next(self.__detections.ids)}"
         self.__detections.objects[record_id] = ObjectRecord(record_id, object_class, box, score,
                                                             instance_id, container)
-        self.__detections.revision += 1
         return record_id
 
     def update_object(self, record_id: str, **changes) -> None:
-        old = self.__detections.objects[record_id]
-        new = dataclasses.replace(old, **changes)
-        self.__detections.objects[record_id] = new
-        if new.container != old.container or new.instance_id != old.instance_id:
-            self.__detections.revision += 1
+        self.__detections.objects[record_id] = dataclasses.replace(self.__detections.objects[record_id], **changes)
 
     def add_receptacle(self, receptacle_class: str, box: Box3D, score: float, instance_id: str | None,
                        openable: bool, interaction_pose: AgentPose | None) -> str:
         record_id = f"rec{next(self.__detections.ids)}"
         self.__detections.receptacles[record_id] = ReceptacleRecord(
             record_id, receptacle_class, box, score, instance_id, openable, interaction_pose)
-        self.__detections.revision += 1
         return record_id
 
     def update_receptacle(self, record_id: str, **changes) -> None:
-        old = self.__detections.receptacles[record_id]
-        new = dataclasses.replace(old, **changes)
-        self.__detections.receptacles[record_id] = new
-        if new.interaction_pose != old.interaction_pose or new.instance_id != old.instance_id:
-            self.__detections.revision += 1
+        self.__detections.receptacles[record_id] = dataclasses.replace(
+            self.__detections.receptacles[record_id], **changes)
 
 
 class InteractionWriter:
@@ -245,24 +229,18 @@ class InteractionWriter:
         if receptacle_id not in self.__detections.receptacles:
             raise KeyError(f"no receptacle record {receptacle_id!r}")
         old = self.__interaction.status.get(receptacle_id, ReceptacleStatus())
-        new = dataclasses.replace(old, **changes)
-        if new != old:
-            self.__interaction.status[receptacle_id] = new
-            self.__interaction.revision += 1
+        self.__interaction.status[receptacle_id] = dataclasses.replace(old, **changes)
 
     def pick_up(self, object_id: str) -> None:
         if object_id not in self.__detections.objects:
             raise KeyError(f"no object record {object_id!r}")
         self.__interaction.held = object_id
         self.__interaction.placed.pop(object_id, None)
-        self.__interaction.revision += 1
 
     def abandon_object(self, object_id: str) -> None:
         if object_id not in self.__detections.objects:
             raise KeyError(f"no object record {object_id!r}")
-        if object_id not in self.__interaction.abandoned:
-            self.__interaction.abandoned.add(object_id)
-            self.__interaction.revision += 1
+        self.__interaction.abandoned.add(object_id)
 
     def put(self, receptacle_id: str) -> None:
         """The held object is now in `receptacle_id`."""
@@ -272,7 +250,6 @@ class InteractionWriter:
             raise KeyError(f"no receptacle record {receptacle_id!r}")
         self.__interaction.placed[self.__interaction.held] = receptacle_id
         self.__interaction.held = None
-        self.__interaction.revision += 1
 
 
 class GoalWriter:
