@@ -9,8 +9,8 @@ they are inferred here, deterministically:
   fewest cells of IQUAD's older floor for the room that join them are added.
 - Walls stand WALL_MARGIN beyond the outermost floor cell or receptacle position.
 - A receptacle faces the floor: its front is the axis direction with the least
-  depth from the wall behind it to the nearest reachable cell in front of it
-  (ties: towards the opening pose).
+  depth from the wall behind it to the nearest reachable cell in front of it,
+  counting 0.35 m more for a direction the data's opening pose does not look from.
 - Each class has a plausible size (cabinet, drawer, fridge, ...). A box stands
   where the data puts it (it contains the data position) and is then cut back,
   on the side that loses the least area, until it keeps FLOOR_CLEARANCE from
@@ -293,9 +293,11 @@ class _Room:
         for rotation, (dx, dz) in DIRECTIONS.items():
             along = rel[:, 0] * dx + rel[:, 1] * dz
             lateral = np.abs(rel[:, 0] * dz - rel[:, 1] * dx)
-            ahead = along[(along > 0) & (lateral <= 0.4)]
+            ahead = along[(along > 0) & (lateral <= 0.3)]
             distance = float(ahead.min()) if ahead.size else math.inf
-            key = (round(distance + min(wall_behind[rotation], 1.5), 3), -float(to_pose @ (dx, dz)))
+            # the data's pose looks at the front: facing it weighs like 0.35 m of depth
+            facing_pose = 0.0 if rotation == (pose.rotation + 180) % 360 else 0.35
+            key = (round(distance + min(wall_behind[rotation], 1.5) + facing_pose, 3), -float(to_pose @ (dx, dz)))
             if key < best_key:
                 best, best_key = rotation, key
         return best
@@ -325,7 +327,7 @@ class _Room:
         if d.object_type == "Drawer":
             return self.fitted(d, width=0.5, depth=0.5, y=(y - 0.09, y + 0.09), front=0.03)
         if y >= 1.6:  # wall cabinet, its bottom shelf at eye level so its contents can be seen
-            return self.fitted(d, width=0.5, depth=0.38, y=(CAMERA_HEIGHT - WALL, y + 0.33), front=0.03)
+            return self.fitted(d, width=0.5, depth=0.38, y=(CAMERA_HEIGHT + 0.03, y + 0.33), front=0.03)
         if y >= 1.2:  # a cabinet over a counter or fridge; the data position is near its doors
             return self.fitted(d, width=0.5, depth=0.38, y=(y - 0.33, y + 0.33), front=0.03)
         return self.fitted(d, width=0.5, depth=0.55, y=(max(0.08, y - 0.35), min(0.86, y + 0.35)), front=0.03)

@@ -15,16 +15,16 @@ from dataclasses import dataclass
 import numpy as np
 
 from hiprl.ontology import SMALL_OBJECT_CLASSES, can_contain
-from hiprl.sim.layout import DIRECTIONS, RoomLayout
+from hiprl.sim.layout import RoomLayout
 from hiprl.sim.types import HORIZONS, AgentPose
 
 MAX_PER_CLASS = 3
 
 #: Full extents (length along the object's own x, height, width) of each class, metres.
 OBJECT_SIZES: dict[str, tuple[float, float, float]] = {
-    "Spoon": (0.17, 0.025, 0.045),
-    "Fork": (0.18, 0.02, 0.045),
-    "Knife": (0.2, 0.02, 0.04),
+    "Spoon": (0.17, 0.03, 0.05),
+    "Fork": (0.18, 0.03, 0.05),
+    "Knife": (0.2, 0.03, 0.045),
     "Plate": (0.19, 0.025, 0.19),
     "Egg": (0.05, 0.065, 0.05),
     "Tomato": (0.08, 0.07, 0.08),
@@ -75,9 +75,8 @@ def spawn_objects(layout: RoomLayout, seed: int) -> tuple[SpawnedObject, ...]:
             slots = free[receptacle.object_id]
             slot = slots.pop(int(rng.integers(len(slots))))
             x, y, z = receptacle.slots[slot]
-            # long things lie across the receptacle's opening, so they are seen broadside
-            dx, _ = DIRECTIONS[receptacle.facing]
-            rotation = 90 if dx else 0
+            # long things lie broadside to the opening pose, so they are seen from it
+            rotation = 90 if receptacle.opening_pose.rotation in (90, 270) else 0
             height = OBJECT_SIZES[object_type][1]
             spawned.append(SpawnedObject(f"{object_type}|{number}", object_type, receptacle.object_id,
                                          (x, y + height / 2, z), rotation, slot))
