@@ -43,7 +43,7 @@ class _LearnedAgent:
     planner_timeout: float = 10.0
     merge_iou: float = 0.3
     replan_every_step: bool = False
-    greedy: bool = True  # most probable action (reproducible); False samples, seeded per episode
+    greedy: bool = False  # False: actions sampled from the policy, seeded by the episode (reproducible)
     kind = ""
 
     def __post_init__(self) -> None:

@@ -64,6 +64,7 @@ def main() -> None:
     parser.add_argument("--navigation", choices=("gt", "mapped"), default="mapped")
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--agents", default="hiprl,planner_only,scripted")
+    parser.add_argument("--greedy", action="store_true", help="HIP-RL takes its most probable controller")
     args = parser.parse_args()
 
     task = IQATask() if args.task == "iqa" else VSPTask()
@@ -71,7 +72,8 @@ def main() -> None:
     navigation = NavigationConfig(mode=args.navigation)
     planner = get_planner("fast_downward")
     agents = args.agents.split(",")
-    hiprl = HiprlAgent(checkpoint=args.checkpoint, task=args.task, navigation=navigation, planner=planner)
+    hiprl = HiprlAgent(checkpoint=args.checkpoint, task=args.task, navigation=navigation, planner=planner,
+                       greedy=args.greedy)
     planner_only = PlannerOnlyAgent(planner=planner, navigation=navigation)
     simulators: dict[str, KitchenSimulator] = {}
     out = HERE / f"compare_{args.task}.jsonl"
