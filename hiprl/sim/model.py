@@ -91,6 +91,7 @@ def build_room_model(layout: RoomLayout) -> RoomModel:
         names[body_name] = spec.object_id
         _receptacle(world, body_name, spec, layout)
     _counter_fronts(world, layout)
+    _tops_over_bare_units(world, layout)
     pool_names = []
     for object_type in SMALL_OBJECT_CLASSES:
         for k in range(MAX_PER_CLASS):
@@ -315,6 +316,22 @@ def _counter_fronts(world, layout: RoomLayout) -> None:
                 box_lo[1], box_hi[1] = 0.0, height - 0.002
                 box_lo[along], box_hi[along] = edges[start], edges[stop]
                 _box(world, box_lo, box_hi, COLOURS["base"])
+
+
+def _tops_over_bare_units(world, layout: RoomLayout) -> None:
+    """A work top over base cabinets and drawers that no counter of the data covers
+    (part of the background, like the walls)."""
+    counters = [s for s in layout.receptacles if s.object_type == "CounterTop"]
+    for unit in layout.receptacles:
+        if unit.object_type not in ("Cabinet", "Drawer") or unit.box_max[1] > 1.0:
+            continue
+        x, _, z = unit.center
+        if any(c.box_min[0] <= x <= c.box_max[0] and c.box_min[2] <= z <= c.box_max[2] for c in counters):
+            continue
+        bottom = max(unit.box_max[1] + 0.005, 0.86)
+        lo, hi = np.array(unit.box_min), np.array(unit.box_max)
+        lo[1], hi[1] = bottom, bottom + 0.04
+        _box(world, lo, hi, COLOURS["counter"])
 
 
 def _runs(mask: np.ndarray) -> list[tuple[int, int]]:

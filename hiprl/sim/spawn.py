@@ -3,8 +3,9 @@
 Each episode draws 0..3 instances of every class (uniformly), and puts each into
 a uniformly drawn receptacle that can hold the class (hiprl.ontology.can_contain)
 and still has a free slot, on a uniformly drawn free slot. A class whose
-instances find no free slot gets fewer (never seen in the 30 rooms, whose
-capacities are far above 39 objects). Everything is a function of (room, seed).
+instances found no free slot would get fewer (it never happened in 300 episodes
+of each of the 30 rooms). Everything is a function of (room, seed). Long
+objects lie broadside to their receptacle's opening pose.
 """
 
 from __future__ import annotations
