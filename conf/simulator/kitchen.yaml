@@ -1,5 +1,8 @@
 # The MuJoCo kitchen simulator built to AI2-THOR's rules (hiprl.sim).
+# 64 x 64 keeps small objects visible from their receptacles' opening poses
+# (benchmarks/sim/visibility.md) at about 4x the steps/s of 128 x 128.
 _target_: hiprl.sim.kitchen.KitchenSimulator
-width: 128
-height: 128
+width: 64
+height: 64
 modalities: [depth, segmentation]
+seg_backend: gl     # gl: depth and masks from one OpenGL frame; raycast: mj_multiRay, no GL
