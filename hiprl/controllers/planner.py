@@ -30,8 +30,8 @@ message).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 import numpy as np
 
@@ -43,8 +43,18 @@ from hiprl.knowledge import FREE, Goal, InteractionWriter, KnowledgeView, KnownO
 from hiprl.ontology import can_contain
 from hiprl.perception import instance_in_box
 from hiprl.planning import (
-    CloseObject, GotoLocation, ObjectState, OpenObject, PickupObject, Planner, PlanningProblem,
-    PlanningState, PlanStatus, PutObject, ReceptacleState, build_problem,
+    CloseObject,
+    GotoLocation,
+    ObjectState,
+    OpenObject,
+    PickupObject,
+    Planner,
+    PlanningProblem,
+    PlanningState,
+    PlanStatus,
+    PutObject,
+    ReceptacleState,
+    build_problem,
 )
 from hiprl.sim.types import CAMERA_HEIGHT, GRID_SIZE, HORIZONS, INTERACTION_DISTANCE, AgentPose
 

@@ -3,7 +3,7 @@ Object Detector every 90 degrees."""
 
 from __future__ import annotations
 
-from typing import Iterator
+from collections.abc import Iterator
 
 from hiprl.controllers.acting import Actor, BudgetExhausted, ControllerResult
 from hiprl.controllers.observer import Observer

@@ -26,7 +26,7 @@ import itertools
 
 import numpy as np
 
-from hiprl.knowledge.grid import CELL_STATES, GridFrame, UNKNOWN
+from hiprl.knowledge.grid import CELL_STATES, UNKNOWN, GridFrame
 from hiprl.knowledge.records import (
     Box3D,
     Goal,

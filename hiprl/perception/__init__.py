@@ -5,6 +5,15 @@ from hiprl.perception.fusion import DetectionFusion, FusionResult
 from hiprl.perception.geometry import Intrinsics, backproject, camera_axes, instance_in_box, project
 
 __all__ = [
-    "Detection", "Detector", "GroundTruthDetector", "iquad_class_of_instance",
-    "DetectionFusion", "FusionResult", "Intrinsics", "backproject", "camera_axes", "instance_in_box", "project",
+    "Detection",
+    "DetectionFusion",
+    "Detector",
+    "FusionResult",
+    "GroundTruthDetector",
+    "Intrinsics",
+    "backproject",
+    "camera_axes",
+    "instance_in_box",
+    "iquad_class_of_instance",
+    "project",
 ]

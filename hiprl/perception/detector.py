@@ -97,5 +97,5 @@ class GroundTruthDetector:
             if len(pixels) < self.min_pixels:
                 continue
             points = backproject(pixels // width, pixels % width, depth[pixels], observation.pose, intrinsics)
-            detections.append(Detection(object_class, Box3D.around(points), 1.0, int(len(pixels)), instance_id))
+            detections.append(Detection(object_class, Box3D.around(points), 1.0, len(pixels), instance_id))
         return detections

@@ -13,7 +13,13 @@ import numpy as np
 from hiprl.perception.geometry import camera_axes, project
 from hiprl.sim.layout import load_layout
 from hiprl.sim.types import (
-    CAMERA_HEIGHT, GRID_SIZE, HORIZONS, INTERACTION_DISTANCE, AgentPose, Observation, StepResult,
+    CAMERA_HEIGHT,
+    GRID_SIZE,
+    HORIZONS,
+    INTERACTION_DISTANCE,
+    AgentPose,
+    Observation,
+    StepResult,
 )
 
 SIZE = 48

@@ -1,15 +1,15 @@
 """The agents' logic on a stand-in simulator (tests/controllers/fake_kitchen.py):
 a real room's layout as boxes, ray-cast masks and depth, AI2-THOR's rules."""
 
+import itertools
 from dataclasses import dataclass
 
 import pytest
-
 from fake_kitchen import FakeKitchen
+
 from hiprl.controllers import NavigationConfig, OracleAgent, PlannerOnlyAgent
 from hiprl.planning import FastDownwardPlanner
 from hiprl.sim.layout import load_layout
-from hiprl.sim.types import AgentPose
 
 SCENE = "FloorPlan1"
 # Greedy search, run to its first plan: the default planner's anytime budget buys shorter plans
@@ -85,7 +85,7 @@ def test_planner_only_gives_up_on_what_it_has_not_seen_and_the_oracle_does_not()
     # It turned through the scan's stops looking for a plan: 12 turns, at the start's horizon
     # first, then at the scan's other horizons.
     horizons = [START.horizon] + [h for h in (30, 0, -30) if h != START.horizon]
-    looks = sum(abs(a - b) // 30 for a, b in zip(horizons, horizons[1:]))
+    looks = sum(abs(a - b) // 30 for a, b in itertools.pairwise(horizons))
     assert planner_only.length == 12 + looks
     oracle = AGENTS["oracle"].run_episode(sim, None, task)
     assert oracle.status == "goal_reached" and sim.where["Apple|1"] == SINK.object_id

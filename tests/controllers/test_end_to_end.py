@@ -69,7 +69,7 @@ def test_the_mug_hidden_in_a_closed_cabinet_is_found(sim, oracle):
     assert outcome.answer is True and outcome.status == "goal_reached"
     mugs = [o for o in outcome.knowledge.objects() if o.object_class == "Mug"]
     assert [outcome.knowledge.receptacle(m.container).record.instance_id for m in mugs] == [cabinet]
-    assert any(f"openobject" in action for entry in outcome.trace for action in entry["actions"])
+    assert any("openobject" in action for entry in outcome.trace for action in entry["actions"])
 
 
 def test_no_after_checking_every_capable_receptacle(sim, oracle):

@@ -2,8 +2,8 @@
 
 import numpy as np
 import pytest
-
 from fake_kitchen import FakeKitchen
+
 from hiprl.controllers import Actor, Explorer, NavigationConfig, Navigator, Observer, Scanner
 from hiprl.knowledge import FREE, OCCUPIED, UNKNOWN, GridFrame, KnowledgeState
 from hiprl.perception import DetectionFusion, GroundTruthDetector
@@ -40,7 +40,7 @@ def explored():
 
 
 def test_scanner_makes_three_turns_and_detects_at_every_stop():
-    sim, actor, view, navigator, observer = controllers("gt")
+    sim, actor, view, _navigator, observer = controllers("gt")
     start = actor.pose
     result = Scanner(actor, observer).run()
     assert result.status == "done"
@@ -75,7 +75,7 @@ def test_explorer_goes_somewhere_new_and_sees_more(explored):
 
 
 def test_navigator_replans_around_unmapped_obstacles():
-    sim, actor, view, navigator, observer = controllers("mapped")
+    sim, actor, _view, navigator, _observer = controllers("mapped")
     goal_spec = max(sim.layout.receptacles, key=lambda r: abs(r.opening_pose.x - actor.pose.x)
                     + abs(r.opening_pose.z - actor.pose.z))
     result = navigator.go_to(goal_spec.opening_pose)
@@ -84,7 +84,7 @@ def test_navigator_replans_around_unmapped_obstacles():
 
 
 def test_gt_navigation_takes_the_shortest_path():
-    sim, actor, view, navigator, observer = controllers("gt")
+    sim, actor, _view, navigator, _observer = controllers("gt")
     target = sim.layout.receptacles[0].opening_pose
     planned = len(navigator.path_to(target))
     result = navigator.go_to(target)
@@ -93,7 +93,7 @@ def test_gt_navigation_takes_the_shortest_path():
 
 
 def test_distance_table_matches_walked_paths():
-    sim, actor, view, navigator, observer = controllers("gt")
+    sim, actor, _view, navigator, _observer = controllers("gt")
     poses = [actor.pose] + [r.opening_pose for r in sim.layout.receptacles[:4]]
     table = navigator.distances(poses)
     assert (np.diag(table) == 0).all()
@@ -102,7 +102,7 @@ def test_distance_table_matches_walked_paths():
 
 
 def test_an_unreachable_pose_is_a_result_not_an_error():
-    sim, actor, view, navigator, observer = controllers("gt")
+    _sim, _actor, _view, navigator, _observer = controllers("gt")
     wall = AgentPose(x=100.0, z=100.0, rotation=0, horizon=0)
     result = navigator.go_to(wall)
     assert not result.arrived and result.steps == 0

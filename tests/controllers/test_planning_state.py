@@ -1,8 +1,8 @@
 """The knowledge -> planning state translation, on the stand-in kitchen with every receptacle known."""
 
 import pytest
-
 from fake_kitchen import FakeKitchen
+
 from hiprl.controllers.agents import _Episode
 from hiprl.controllers.navigator import NavigationConfig
 from hiprl.knowledge import Goal

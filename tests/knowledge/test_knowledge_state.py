@@ -4,11 +4,19 @@ import numpy as np
 import pytest
 
 from hiprl.knowledge import (
-    FREE, OCCUPIED, OBJECT_MAP_CLASSES, Box3D, Goal, GridFrame, KnowledgeState, SectionClaimed, object_map,
+    FREE,
+    OBJECT_MAP_CLASSES,
+    OCCUPIED,
+    Box3D,
+    Goal,
+    GridFrame,
+    KnowledgeState,
+    SectionClaimed,
+    object_map,
 )
 from hiprl.sim.types import AgentPose
 
-FLOOR = np.array([[x * 0.25, z * 0.25] for x in range(-2, 3) for z in range(0, 6)])
+FLOOR = np.array([[x * 0.25, z * 0.25] for x in range(-2, 3) for z in range(6)])
 
 
 @pytest.fixture
@@ -59,7 +67,7 @@ def test_records_handed_out_are_immutable(knowledge):
 
 def test_writers_only_reach_their_own_section(knowledge):
     space, detections = knowledge.claim_space(), knowledge.claim_detections()
-    public = lambda obj: {n for n in dir(obj) if not n.startswith("_")}  # noqa: E731
+    public = lambda obj: {n for n in dir(obj) if not n.startswith("_")}
     assert public(space) == {"set_cells", "mark", "mark_seen", "record_visit"}
     assert public(detections) == {"add_object", "update_object", "add_receptacle", "update_receptacle"}
     space.mark(np.array([0]), np.array([0]), FREE)

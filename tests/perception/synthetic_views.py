@@ -8,7 +8,6 @@ from hiprl.perception.geometry import camera_axes
 from hiprl.sim.types import Observation
 
 
-
 def intrinsics(size: int) -> tuple[float, float, float, float]:
     """A square image with a 60-degree field of view."""
     focal = size / 2 / np.tan(np.radians(30))

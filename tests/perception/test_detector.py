@@ -1,10 +1,16 @@
 import numpy as np
 import pytest
+from synthetic_views import INTRINSICS, intrinsics, render
 
 from hiprl.knowledge import Box3D, GridFrame, KnowledgeState
-from hiprl.perception import DetectionFusion, GroundTruthDetector, backproject, iquad_class_of_instance, project
+from hiprl.perception import (
+    DetectionFusion,
+    GroundTruthDetector,
+    backproject,
+    iquad_class_of_instance,
+    project,
+)
 from hiprl.sim.types import AgentPose
-from synthetic_views import INTRINSICS, intrinsics, render
 
 COUNTER = ("CounterTop|+00.00|+00.90|+02.00", (-1.0, 0.0, 1.7), (1.0, 0.9, 2.3))
 MUG = ("Mug|1", (0.1, 0.9, 1.9), (0.2, 1.0, 2.0))
