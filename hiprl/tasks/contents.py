@@ -19,16 +19,21 @@ from hiprl.sim.types import ObjectState, SceneMetadata
 @dataclass(frozen=True)
 class RoomContents:
     """`placements[(object class, IQUAD class of its receptacle)]` counts small
-    objects; a held object's receptacle is None."""
+    objects; a held object's receptacle is None. `classes_with_room` are the
+    receptacle classes with at least one receptacle that has a free slot (known
+    when built from the spawner; empty when built from metadata, which does not
+    tell slots)."""
 
     placements: Counter[tuple[str, str | None]]
     receptacle_classes: frozenset[str]
+    classes_with_room: frozenset[str] = frozenset()
 
     @classmethod
     def from_placements(
-        cls, placements: Iterable[tuple[str, str | None]], receptacle_classes: Iterable[str]
+        cls, placements: Iterable[tuple[str, str | None]], receptacle_classes: Iterable[str],
+        classes_with_room: Iterable[str] = (),
     ) -> RoomContents:
-        return cls(Counter(placements), frozenset(receptacle_classes))
+        return cls(Counter(placements), frozenset(receptacle_classes), frozenset(classes_with_room))
 
     @classmethod
     def from_metadata(cls, metadata: SceneMetadata) -> RoomContents:

@@ -13,6 +13,7 @@ their seeds from disjoint pools.
 from __future__ import annotations
 
 import random
+from collections import Counter
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import cache, lru_cache
@@ -82,8 +83,10 @@ def room_contents(scene: str, seed: int) -> RoomContents:
     layout = load_layout(scene)
     iquad_type = {spec.object_id: spec.iquad_type for spec in layout.receptacles}
     spawned = spawn_objects(layout, seed)
+    used = Counter(obj.parent for obj in spawned)
+    with_room = (spec.iquad_type for spec in layout.receptacles if used[spec.object_id] < spec.capacity)
     return RoomContents.from_placements(
-        ((obj.object_type, iquad_type[obj.parent]) for obj in spawned), receptacle_classes(scene)
+        ((obj.object_type, iquad_type[obj.parent]) for obj in spawned), receptacle_classes(scene), with_room
     )
 
 

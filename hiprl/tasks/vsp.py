@@ -50,9 +50,10 @@ def task_text(object_class: str, target: str) -> str:
 
 
 def task_fits(object_class: str, target: str, contents: RoomContents) -> bool:
-    """Possible in this room, and not already done."""
+    """Possible in this room (an object of the class, and a target receptacle
+    with a free slot to put it in), and not already done."""
     return (
-        target in contents.receptacle_classes
+        target in contents.classes_with_room
         and contents.count(object_class) > 0
         and contents.count(object_class, target) == 0
     )

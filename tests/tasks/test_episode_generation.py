@@ -105,6 +105,9 @@ def test_vsp_tasks_are_possible_and_not_already_done():
         assert target_ids, task
         assert any(item.object_type == task.object for item in spawned), task
         assert not any(item.object_type == task.object and item.parent in target_ids for item in spawned), task
+        held = Counter(item.parent for item in spawned)
+        assert any(held[spec.object_id] < spec.capacity for spec in layout.receptacles
+                   if spec.object_id in target_ids), f"no free slot in any target of {task}"
     assert {target for _, target in {(t.object, t.target) for t in unseen}} == {t for _, t in TASK_PAIRS}
 
 
