@@ -8,7 +8,7 @@ defaults:
   - perception: gt
   - navigation: mapped
   - planner: fast_downward
-  - controller: planner_only
+  - controller: hiprl
   - mode: eval
   - logger: none
   - controller@eval.reference: oracle

@@ -1,4 +1,13 @@
-# HIP-RL: the learned Meta-Controller over the direct controllers.
-_target_: hiprl.runner.components.unavailable
-component: controller=hiprl
-reason: the Meta-Controller checkpoint is not wired in yet; use controller=planner_only or controller=oracle
+# HIP-RL: the trained Meta-Controller choosing among the direct controllers
+# (Planner, Explorer, Scanner, Stopper). checkpoint null: the one shipped for
+# the task, hiprl/learning/checkpoints/hiprl_<task>.pt; train your own with
+# `python -m hiprl mode=train task=<task> controller=hiprl`.
+_target_: hiprl.learning.agents.HiprlAgent
+checkpoint: null
+max_steps: 1000               # primitive actions an episode may take
+max_hierarchical_steps: 40    # Meta-Controller decisions an episode may take
+image_size: 64                # the image the network sees
+planner_timeout: 10.0
+merge_iou: 0.3
+replan_every_step: false
+greedy: false                 # false: sample the policy, seeded by the episode (reproducible)
