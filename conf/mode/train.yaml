@@ -1,4 +1,12 @@
-# Train the Meta-Controller (or Learning Only) with A3C.
-_target_: hiprl.runner.components.unavailable
-component: mode=train
-reason: training is not wired in yet
+# Train the configured controller (hiprl or learning_only) with A3C, on the training split.
+# Hyperparameters: conf/learning/<settings, or the controller's name>.yaml. Override one
+# with `+mode.a3c.total_steps=5000` (sections a3c, network, environment). resume: a
+# checkpoint or training directory to continue from; a run on an output directory that
+# already holds a checkpoint resumes from it.
+_target_: hiprl.learning.training.train_mode
+_partial_: true
+settings: null
+resume: null
+a3c: {}
+network: {}
+environment: {}
