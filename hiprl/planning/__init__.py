@@ -1,13 +1,19 @@
 """The symbolic half of HIP-RL: PDDL domain, goal templates, problem writer, planner backends.
 
-    from hiprl.planning import solve, write_problem, load_domain, DOMAIN_PATH
-    problem = build_problem(state, "iqa_existence", object_type="Mug")
-    result = solve(load_domain(DOMAIN_PATH), problem.text, planner="fast_downward", timeout=10)
-    if result.solved:
+    from hiprl.planning import build_problem, get_planner, load_domain, solve
+    problem = build_problem(state, "iqa_existence", object_type="Mug")   # state: a PlanningState
+    result = solve(load_domain(), problem.text, planner="fast_downward", timeout=10)
+    if result.plan:
         first = problem.resolve(result.plan[0])   # GotoLocation(agent="agent0", start=..., end=...)
 
-`solve` never raises for a planner failure: the result's status says what
-happened (solved, goal_already_true, unsolvable, timeout, error + message).
+`solve` builds a planner for one call. A controller that replans should keep
+one planner (`get_planner(name, **options)`, or the Hydra `planner` group) and
+call its `.solve(domain_text, problem_text)` again and again: the Fast Downward
+backend then reuses its translation and, when the state is the one the last
+plan predicted, the rest of that plan (benchmarks/planning/README.md).
+
+Neither raises for a planner failure: the result's status says what happened
+(solved, goal_already_true, unsolvable, timeout, error with the planner's message).
 """
 
 from __future__ import annotations

@@ -31,20 +31,24 @@ def receptacle_classes(count: int, rng: random.Random) -> list[str]:
     return fixed + ["TableTop"] * tables + ["StoveBurner"] * burners + ["Cabinet"] * cabinets
 
 
-def example_state(receptacles: int, seed: int = 0, known_objects: int | None = None) -> PlanningState:
+def example_state(receptacles: int, seed: int = 0, known_objects: int | None = None,
+                  positions: int | None = None) -> PlanningState:
+    """`positions`: how many distinct opening positions the receptacles share (default: one each;
+    AI2-THOR's kitchens have about 0.7 per receptacle, e.g. 47 receptacles at 27 to 30)."""
     rng = random.Random(seed)
-    side = max(8, int((receptacles * 6) ** 0.5) + 4)  # grid cells a side
-    cells = rng.sample([(x, z) for x in range(side) for z in range(side)], receptacles + 1)
-    agent_cell, *receptacle_cells = cells
-    locations = ["start"] + [f"pose{i}" for i in range(receptacles)]
-    position = dict(zip(locations, [agent_cell, *receptacle_cells]))
+    positions = receptacles if positions is None else max(1, min(positions, receptacles))
+    side = max(8, int((positions * 6) ** 0.5) + 4)  # grid cells a side
+    agent_cell, *pose_cells = rng.sample([(x, z) for x in range(side) for z in range(side)], positions + 1)
+    locations = ["start"] + [f"pose{i}" for i in range(positions)]
+    position = dict(zip(locations, [agent_cell, *pose_cells]))
+    pose_of = [f"pose{i if i < positions else rng.randrange(positions)}" for i in range(receptacles)]
     distances = {
         (a, b): _steps(position[a], position[b])
         for i, a in enumerate(locations) for b in locations[i + 1:]
     }
     states = []
     for index, cls in enumerate(receptacle_classes(receptacles, rng)):
-        states.append(ReceptacleState(id=f"{cls}|{index}", receptacle_class=cls, location=f"pose{index}",
+        states.append(ReceptacleState(id=f"{cls}|{index}", receptacle_class=cls, location=pose_of[index],
                                       checked=cls not in OPENABLE_CLASSES and rng.random() < 0.5))
     objects = []
     open_receptacles = [r for r in states if r.receptacle_class not in OPENABLE_CLASSES

@@ -84,10 +84,6 @@ def load_problem(path_or_text: str | Path) -> str:
     return normalise_problem(text, source)
 
 
-def domain_name(domain_text: str, source: str = "<domain>") -> str:
-    return _header(parse(domain_text, source), "domain", source)
-
-
 @functools.lru_cache(maxsize=32)
 def normalise_domain(text: str, source: str = "<domain>") -> str:
     root = parse(text, source)

@@ -32,6 +32,7 @@ class ProcessOutcome:
     timed_out: bool = False
     start_error: str = ""
     stopped: bool = False  # stopped at its budget, having produced what was asked
+    irrelevant: frozenset[str] = frozenset()  # translator only: facts it dropped as irrelevant to the goal
 
 
 def start_process(command: Sequence[str], *, memory_limit_mb: int | None, **popen) -> subprocess.Popen:

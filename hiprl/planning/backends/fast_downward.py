@@ -36,10 +36,11 @@ from hiprl.planning.backends.base import (
 from hiprl.planning.backends.sas_reuse import SasTask, fluent_predicates, split_problem
 from hiprl.planning.result import PlanResult, PlanStatus
 
-#: Anytime: a first plan from greedy search, then weighted A* with falling weights, all guided by
-#: FF and landmark-sum heuristics with preferred operators (benchmarks/planning/README.md: on the
+#: Anytime: a first plan from lazy greedy FF (quick even at 80 receptacles), then eager greedy and
+#: weighted A* with falling weights guided by FF and landmark-sum heuristics with preferred operators (benchmarks/planning/README.md: on the
 #: paper's domain this finds routes far cheaper than lazy greedy FF within the same budget).
 DEFAULT_SEARCH = ("let(hlm,landmark_sum(lm_rhw()),let(hff,ff(),iterated(["
+                  "lazy_greedy([hff],preferred=[hff]),"
                   "eager_greedy([hff,hlm],preferred=[hff,hlm]),"
                   "eager_wastar([hff,hlm],preferred=[hff,hlm],w=3),"
                   "eager_wastar([hff,hlm],preferred=[hff,hlm],w=2),"
@@ -96,22 +97,33 @@ class FastDownwardPlanner(Planner):
         if self._worker:
             self._worker.stop()
 
+    def __getstate__(self) -> dict:
+        # Sent to another process (multiprocessing): the configuration, not the worker or the cache.
+        state = dict(self.__dict__, _translations=OrderedDict())
+        state["_worker"] = self._worker is not None
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        has_worker = state.pop("_worker")
+        self.__dict__.update(state)
+        self._worker = _TranslatorWorker(self.memory_limit_mb) if has_worker else None
+
     def _solve(self, domain: str, problem: str, timeout: float) -> PlanResult:
         deadline = _Deadline(timeout)
         with tempfile.TemporaryDirectory(prefix="hiprl-fd-") as work:
             work_dir = Path(work)
             split = split_problem(problem, _fluent_predicates(domain)) if self.reuse_translation else None
             if split is None:
-                failure = self._translate(domain, problem, work_dir, deadline)
+                failure, _ = self._translate(domain, problem, work_dir, deadline)
                 return failure or self.search_sas(work_dir, deadline)
             key, atoms = (domain, split[0]), split[1]
             translation = self._translations.get(key)
             state = translation.task.state_for(atoms) if translation else None
             if state is None:
-                failure = self._translate(domain, problem, work_dir, deadline)
+                failure, irrelevant = self._translate(domain, problem, work_dir, deadline)
                 if failure:
                     return failure
-                task = SasTask((work_dir / "output.sas").read_text(), atoms)
+                task = SasTask((work_dir / "output.sas").read_text(), atoms, irrelevant)
                 if task.trivial:  # simplified away using this initial state: says nothing about others
                     return self.search_sas(work_dir, deadline)
                 translation = _Translation(task)
@@ -129,8 +141,10 @@ class FastDownwardPlanner(Planner):
                 translation.plan_cost = result.cost
             return result
 
-    def _translate(self, domain: str, problem: str, work_dir: Path, deadline: "_Deadline") -> PlanResult | None:
-        """Write work_dir/output.sas; the failure it stands for, or None when it worked."""
+    def _translate(self, domain: str, problem: str, work_dir: Path,
+                   deadline: "_Deadline") -> tuple[PlanResult | None, frozenset[str]]:
+        """Write work_dir/output.sas: (the failure it stands for or None, the facts it dropped as
+        irrelevant to the goal)."""
         (work_dir / "domain.pddl").write_text(domain)
         (work_dir / "problem.pddl").write_text(problem)
         if self._worker:
@@ -143,13 +157,14 @@ class FastDownwardPlanner(Planner):
                 [sys.executable, "-m", "fast_downward.translate", "domain.pddl", "problem.pddl",
                  "--sas-file", "output.sas", *self._translate_options()],
                 timeout=deadline.left(), memory_limit_mb=self.memory_limit_mb, cwd=str(work_dir))
-        return _failure("translator", translated, deadline.total)
+        return _failure("translator", translated, deadline.total), translated.irrelevant
 
     def _translate_options(self) -> list[str]:
-        # A reused task must represent every reachable fact, also those the goal does not need
-        # (a VSP goal ignores `checked`), or a later state could not be told apart from one the
-        # translator proved unreachable.
-        keep = ["--keep-unimportant-variables"] if self.reuse_translation else []
+        # A reused task must tell facts the translator dropped as irrelevant to the goal (a VSP
+        # goal ignores `checked`) from facts it proved unreachable. The worker reports the
+        # irrelevant ones; a fresh translator process cannot, so there they are kept instead
+        # (sound, but the bigger task slows the search several times over).
+        keep = ["--keep-unimportant-variables"] if self.reuse_translation and not self._worker else []
         return [*keep, *self.translate_options]
 
     def _reuse_plan(self, translation: _Translation, state: list[int]) -> PlanResult | None:
@@ -203,6 +218,7 @@ class _TranslatorWorker:
         self._start()
 
     def _start(self) -> None:
+        self._owner = os.getpid()
         try:
             self._process = start_process([sys.executable, str(_WORKER_SCRIPT)], memory_limit_mb=self.memory_limit_mb,
                                           stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
@@ -212,6 +228,8 @@ class _TranslatorWorker:
         weakref.finalize(self, _end_process, self._process)
 
     def translate(self, request: dict, timeout: float) -> ProcessOutcome:
+        if os.getpid() != self._owner:  # a forked copy: the worker's pipes belong to the parent
+            self._process = None
         if self._process is None or self._process.poll() is not None:
             self._start()
         if self._process is None:
@@ -228,7 +246,7 @@ class _TranslatorWorker:
         if not reply:
             return self._died()
         message = json.loads(reply)
-        return ProcessOutcome(message["code"], message["output"])
+        return ProcessOutcome(message["code"], message["output"], irrelevant=frozenset(message["irrelevant"]))
 
     def _died(self) -> ProcessOutcome:
         code = self._process.wait()
@@ -236,9 +254,9 @@ class _TranslatorWorker:
         return ProcessOutcome(code, f"translator worker ended (exit {code})")
 
     def stop(self) -> None:
-        if self._process is not None:
+        if self._process is not None and os.getpid() == self._owner:
             _end_process(self._process)
-            self._process = None
+        self._process = None
 
 
 def _end_process(process: subprocess.Popen) -> None:

@@ -14,7 +14,9 @@ translator drops facts it proved unreachable from the first state and fixes
 facts it proved constant, so a new state is accepted only when
 
 - every fluent fact true in it is a value of some SAS variable, or was true
-  (and constant) in the translated state already;
+  (and constant) in the translated state already, or belongs to a variable the
+  translator dropped as irrelevant to the goal (reported by the translator
+  worker; no operator left depends on it);
 - every fluent fact true in the translated state but not represented (a
   constant) is still true;
 - every SAS variable gets exactly one value (the translator's mutex groups
@@ -98,7 +100,7 @@ class SasOperator:
 class SasTask:
     """A translated task, split around its initial state so that the state can be replaced."""
 
-    def __init__(self, text: str, translated_atoms: frozenset[str]):
+    def __init__(self, text: str, translated_atoms: frozenset[str], irrelevant: frozenset[str] = frozenset()):
         lines = text.split("\n")
         begin, end = lines.index("begin_state"), lines.index("end_state")
         self._head = "\n".join(lines[: begin + 1])
@@ -130,16 +132,18 @@ class SasTask:
                 else:  # "NegatedAtom x" or "<none of those>": the value when no atom of the var holds
                     default = value
             self._default_value.append(default)
-        represented = set(self._atom_value)
-        self._constants = frozenset(translated_atoms - represented)  # true, and fixed by the translator
-        self._represented = frozenset(represented)
+        represented = frozenset(self._atom_value)
+        # True in the translated state yet not represented: fixed by the translator as constants.
+        self._constants = translated_atoms - represented - irrelevant
+        self._represented = represented
+        self._irrelevant = irrelevant  # may take any value: no operator left depends on them
         self._operators: dict[str, SasOperator] | None = None
 
     def state_for(self, atoms: frozenset[str]) -> list[int] | None:
         """The SAS initial state for these fluent facts, or None when the task cannot express it."""
         if not self._constants <= atoms:
             return None
-        unrepresented = atoms - self._represented
+        unrepresented = atoms - self._represented - self._irrelevant
         if not unrepresented <= self._constants:
             return None
         state = list(self.init)  # derived variables keep their default

@@ -5,7 +5,7 @@ that importing it costs only the translator's own modules), it pays Python's
 start-up and the translator's imports once instead of at every call. A
 request is {"domain": path, "problem": path, "sas": path, "options": [...]};
 the reply is {"code": exit code as the translator would have it, "output": its
-last lines}. The parent kills it on a timeout and starts a new one when needed.
+last lines, "irrelevant": the facts of the variables it dropped as irrelevant}. The parent kills it on a timeout and starts a new one when needed.
 """
 
 from __future__ import annotations
@@ -21,10 +21,22 @@ _INPUT_ERROR, _OUT_OF_MEMORY, _CRITICAL_ERROR = 31, 20, 30
 
 
 def translate(request: dict) -> dict:
-    from fast_downward.translate import main as translator, options, pddl_parser
+    from fast_downward.translate import main as translator, options, pddl_parser, variable_order
 
     output = io.StringIO()
     code = 0
+    irrelevant: list[str] = []
+    filter_variables = variable_order.find_and_apply_variable_order
+
+    def recording_filter(sas_task, *args):
+        # The facts of the variables the translator drops as irrelevant to the goal: a reused
+        # task must tell them apart from facts it proved unreachable (see sas_reuse.py).
+        before = {name for names in sas_task.variables.value_names for name in names}
+        filter_variables(sas_task, *args)
+        after = {name for names in sas_task.variables.value_names for name in names}
+        irrelevant.extend(name[5:] for name in before - after if name.startswith("Atom "))
+
+    translator.variable_order.find_and_apply_variable_order = recording_filter
     with contextlib.redirect_stdout(output), contextlib.redirect_stderr(output):
         try:
             options.set_options([request["domain"], request["problem"], "--sas-file", request["sas"],
@@ -42,7 +54,9 @@ def translate(request: dict) -> dict:
         except Exception:  # the parent reports it as the translator's own error
             traceback.print_exc(file=output)
             code = _CRITICAL_ERROR
-    return {"code": code, "output": output.getvalue()[-4000:]}
+        finally:
+            translator.variable_order.find_and_apply_variable_order = filter_variables
+    return {"code": code, "output": output.getvalue()[-4000:], "irrelevant": irrelevant}
 
 
 def serve() -> None:
