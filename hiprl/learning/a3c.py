@@ -182,9 +182,10 @@ def _update_seed(seed: int, worker: int, update: int) -> int:
 
 
 def _run_worker(worker: int, shared: _Shared, network_config: NetworkConfig, vocabulary: Vocabulary,
-                config: A3CConfig, factory: EnvironmentFactory, after_episode=None) -> None:
-    """One A3C worker until the shared step counter reaches `total_steps`.
-    `after_episode` (in-process training only) lets the trainer log and checkpoint."""
+                config: A3CConfig, factory: EnvironmentFactory, after_episode=None, after_update=None) -> None:
+    """One A3C worker until the shared step counter reaches `total_steps` (or the trainer says stop).
+    In-process training only: `after_episode` lets the trainer log and checkpoint,
+    `after_update` lets it stop at its time limit within a long episode."""
     device = config.worker_device
     env = factory.make_env(worker)
     mismatch = network_config.mismatch(env)
@@ -250,6 +251,8 @@ def _run_worker(worker: int, shared: _Shared, network_config: NetworkConfig, voc
             if done:
                 shared.messages.put(("episode", {**counts, **_episode_stats(outcome, episode_return)}))
 
+        if after_update is not None:
+            after_update()
         if done:
             if after_episode is not None:
                 after_episode()
@@ -377,11 +380,14 @@ class _Trainer:
         self.curves.write(row)
         self.window = {"update": [], "episode": []}
 
+    def check_time_limit(self) -> None:
+        if self.config.time_limit_s is not None and time.monotonic() - self.started >= self.config.time_limit_s:
+            self.shared.counters[STOP] = 1
+
     def service(self, progress: tqdm | None) -> None:
         """Log what workers reported, checkpoint when one is due, stop at the time limit."""
         self.drain()
-        if self.config.time_limit_s is not None and time.monotonic() - self.started >= self.config.time_limit_s:
-            self.shared.counters[STOP] = 1
+        self.check_time_limit()
         steps = int(self.shared.counters[HIERARCHICAL])
         if steps >= self.next_checkpoint:
             with self.shared.lock:
@@ -401,7 +407,7 @@ class _Trainer:
             if self.config.workers == 1:
                 torch.set_num_threads(1)  # tiny per-step batches: more threads only contend
                 _run_worker(0, self.shared, self.network_config, self.vocabulary, self.config, self.factory,
-                            after_episode=lambda: self.service(progress))
+                            after_episode=lambda: self.service(progress), after_update=self.check_time_limit)
             else:
                 self._run_processes(progress)
             self.drain()

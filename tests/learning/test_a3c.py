@@ -143,3 +143,9 @@ def test_a_checkpoint_for_another_task_or_file_is_refused(tmp_path):
     garbage.write_bytes(b"not a checkpoint")
     with pytest.raises(CheckpointError, match="cannot read"):
         load_policy(garbage)
+
+
+def test_a_time_limit_stops_training_with_a_checkpoint(tmp_path):
+    result = run(tmp_path, factory=BanditFactory(length=3), total_steps=10**9, time_limit_s=1.0)
+    assert 0 < result.hierarchical_steps < 10**9
+    assert int(load_checkpoint(tmp_path)["counters"][0]) == result.hierarchical_steps
