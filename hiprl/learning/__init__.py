@@ -9,7 +9,22 @@ from hiprl.learning.policy import Decision, Policy, load_policy, run_episode
 from hiprl.learning.vocabulary import Vocabulary, default_vocabulary
 
 __all__ = [
-    "A3CConfig", "ANSWERS", "CheckpointError", "Decision", "EpisodeOutcome", "LearningEnv", "MetaControllerNetwork",
-    "MetaObservation", "NetworkConfig", "Policy", "RewardConfig", "TrainingResult", "Vocabulary",
-    "default_vocabulary", "load_checkpoint", "load_policy", "run_episode", "train",
+    "ANSWERS",
+    "A3CConfig",
+    "CheckpointError",
+    "Decision",
+    "EpisodeOutcome",
+    "LearningEnv",
+    "MetaControllerNetwork",
+    "MetaObservation",
+    "NetworkConfig",
+    "Policy",
+    "RewardConfig",
+    "TrainingResult",
+    "Vocabulary",
+    "default_vocabulary",
+    "load_checkpoint",
+    "load_policy",
+    "run_episode",
+    "train",
 ]

@@ -131,13 +131,13 @@ class KitchenEpisodeEnv:
 
     def judge(self, answer: int | None, learner_steps: int, ended_by: str) -> EpisodeOutcome:
         """IQA: the answer given is the true one; VSP: the task's goal holds in the true scene."""
-        common = dict(primitive_steps=self.run.actor.steps, learner_steps=learner_steps, ended_by=ended_by,
-                      details={"trace": list(self.run.trace)})
+        common = {"primitive_steps": self.run.actor.steps, "learner_steps": learner_steps, "ended_by": ended_by,
+                  "details": {"trace": list(self.run.trace)}}
         if self.is_iqa:
             truth = answer_index(self.episode.answer)
             return EpisodeOutcome(success=answer == truth, answer=ANSWERS[answer] if answer is not None else None,
                                   true_answer=truth, **common)
-        from hiprl.tasks.vsp import vsp_success  # noqa: PLC0415 (tasks loads the spawner; only VSP needs it)
+        from hiprl.tasks.vsp import vsp_success
 
         return EpisodeOutcome(success=vsp_success(self.episode, self.sim.metadata()), **common)
 

@@ -134,7 +134,7 @@ def train_controller(settings: TrainingSettings, task: Any, make_simulator: Call
 
 
 def _build_simulator(node: dict, scene: str) -> Any:
-    from hiprl.runner.build import build  # noqa: PLC0415 (the runner imports Hydra; workers need it only here)
+    from hiprl.runner.build import build
 
     return build(OmegaConf.create(node), scene=scene)
 
@@ -143,9 +143,9 @@ def train_mode(cfg: Any, settings: str | None = None, resume: str | None = None,
                a3c: dict | None = None, network: dict | None = None, environment: dict | None = None) -> dict:
     """The run function of `mode=train`: trains the configured controller and writes its
     checkpoint and learning curves into the Hydra output directory."""
-    from hydra.core.hydra_config import HydraConfig  # noqa: PLC0415
+    from hydra.core.hydra_config import HydraConfig
 
-    from hiprl.runner.build import build  # noqa: PLC0415
+    from hiprl.runner.build import build
 
     runtime = HydraConfig.get().runtime
     run_dir = Path(runtime.output_dir)

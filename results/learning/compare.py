@@ -90,7 +90,7 @@ def main() -> None:
                 continue
             started = time.perf_counter()
             if name == "scripted":
-                env = HierarchicalEnv(lambda scene: sim, GroundTruthDetector(), navigation, planner,
+                env = HierarchicalEnv(lambda scene, room=sim: room, GroundTruthDetector(), navigation, planner,
                                       HierarchicalConfig(episode=EpisodeConfig()))
                 row = scripted_episode(env, episode, args.rounds)
             else:

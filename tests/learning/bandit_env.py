@@ -23,8 +23,8 @@ class BanditEnv:
     map_channels = 2
     feature_dim = 0
 
-    def __init__(self, length: int = 1, rewards: RewardConfig = RewardConfig()) -> None:
-        self.length, self.rewards = length, rewards
+    def __init__(self, length: int = 1, rewards: RewardConfig | None = None) -> None:
+        self.length, self.rewards = length, rewards or RewardConfig()
 
     def _observation(self) -> MetaObservation:
         grid = np.zeros((2, 3, 3), dtype=np.float32)

@@ -13,8 +13,8 @@ from pathlib import Path
 
 import pytest
 import torch
-
 from bandit_env import IMAGE_SIZE, BanditEnv, BanditFactory
+
 from hiprl.learning.a3c import A3CConfig, train
 from hiprl.learning.checkpoint import CheckpointError, load_checkpoint
 from hiprl.learning.network import NetworkConfig
@@ -22,8 +22,8 @@ from hiprl.learning.policy import load_policy, run_episode
 from hiprl.learning.vocabulary import default_vocabulary
 
 HERE = Path(__file__).resolve().parent
-TINY = dict(image_size=IMAGE_SIZE, map_conv_channels=(8,), image_conv_channels=(8,), word_dim=8, text_dim=8,
-            attention_dim=8, image_gru_dim=8, hidden_dim=16)
+TINY = {"image_size": IMAGE_SIZE, "map_conv_channels": (8,), "image_conv_channels": (8,), "word_dim": 8,
+        "text_dim": 8, "attention_dim": 8, "image_gru_dim": 8, "hidden_dim": 16}
 
 
 def network_config() -> NetworkConfig:
@@ -32,13 +32,14 @@ def network_config() -> NetworkConfig:
 
 
 def a3c_config(**changes) -> A3CConfig:
-    values = dict(total_steps=300, workers=1, rollout_steps=2, learning_rate=3e-3, checkpoint_every=40,
-                  log_every=25, progress=False)
+    values = {"total_steps": 300, "workers": 1, "rollout_steps": 2, "learning_rate": 3e-3, "checkpoint_every": 40,
+              "log_every": 25, "progress": False}
     return A3CConfig(**{**values, **changes})
 
 
-def run(run_dir: Path, factory=BanditFactory(), **changes):
-    return train(network_config(), default_vocabulary(), a3c_config(**changes), factory, run_dir, task="vsp")
+def run(run_dir: Path, factory: BanditFactory | None = None, **changes):
+    return train(network_config(), default_vocabulary(), a3c_config(**changes), factory or BanditFactory(), run_dir,
+                 task="vsp")
 
 
 def test_training_lifts_success_above_chance(tmp_path):

@@ -11,17 +11,17 @@ import numpy as np
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "controllers"))
-from fake_kitchen import FakeKitchen  # noqa: E402
+from fake_kitchen import FakeKitchen
 
-from hiprl.controllers import NavigationConfig  # noqa: E402
-from hiprl.errors import ConfigError  # noqa: E402
-from hiprl.learning.environment import RewardConfig  # noqa: E402
-from hiprl.learning.hierarchical_env import HierarchicalConfig, HierarchicalEnv  # noqa: E402
-from hiprl.learning.kitchen_env import MAP_CHANNELS, EpisodeConfig, answer_index, answer_value  # noqa: E402
-from hiprl.learning.network import ANSWERS  # noqa: E402
-from hiprl.perception import GroundTruthDetector  # noqa: E402
-from hiprl.planning import get_planner  # noqa: E402
-from hiprl.sim.layout import load_layout  # noqa: E402
+from hiprl.controllers import NavigationConfig
+from hiprl.errors import ConfigError
+from hiprl.learning.environment import RewardConfig
+from hiprl.learning.hierarchical_env import HierarchicalConfig, HierarchicalEnv
+from hiprl.learning.kitchen_env import MAP_CHANNELS, EpisodeConfig, answer_index, answer_value
+from hiprl.learning.network import ANSWERS
+from hiprl.perception import GroundTruthDetector
+from hiprl.planning import get_planner
+from hiprl.sim.layout import load_layout
 
 SCENE = "FloorPlan1"
 YES, NO = ANSWERS.index("yes"), ANSWERS.index("no")

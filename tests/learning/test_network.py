@@ -110,8 +110,8 @@ def test_config_rejects_a_single_action():
 def test_vocabulary_knows_every_word_of_every_question_and_task():
     templates = pytest.importorskip("hiprl.tasks.templates")
     vsp = pytest.importorskip("hiprl.tasks.vsp")
-    from hiprl.ontology import IQUAD_RECEPTACLE_CLASSES, SMALL_OBJECT_CLASSES
     from hiprl.learning.vocabulary import UNKNOWN
+    from hiprl.ontology import IQUAD_RECEPTACLE_CLASSES, SMALL_OBJECT_CLASSES
 
     vocabulary = default_vocabulary()
     texts = [templates.render(t, o, c) for group in templates.load_templates().values() for t in group

@@ -50,7 +50,7 @@ def test_learning_only_acts_one_primitive_at_a_time_and_stops(room):
     assert not done and info["primitive_steps"] == 1
     _, _, done, info = env.step(PRIMITIVE_ACTIONS.index("PutObject"))  # nothing held: no action taken
     assert not done and info["primitive_steps"] == 0 and not env.last_success
-    _, reward, done, info = env.step(PRIMITIVE_ACTIONS.index(STOP))
+    _, _, done, info = env.step(PRIMITIVE_ACTIONS.index(STOP))
     assert done and info["outcome"].ended_by == "stopper" and not info["outcome"].success
     assert info["outcome"].primitive_steps == 1
 
