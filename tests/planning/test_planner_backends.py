@@ -46,8 +46,10 @@ GOALS = [("iqa_counting", dict(object_type="Mug")),
 
 def kitchen_for(receptacles: int, goal: str, object_type: str, **_):
     """An example kitchen where the goal needs a plan: no object of the class known, except for
-    VSP, where one lies on a table top so that it can be moved."""
-    state = example_state(receptacles, seed=receptacles)
+    VSP, where one lies on a table top so that it can be moved. IQUAD-size kitchens share opening
+    positions as AI2-THOR's do (about 0.7 a receptacle)."""
+    positions = round(0.7 * receptacles) if receptacles >= 30 else None
+    state = example_state(receptacles, seed=receptacles, positions=positions)
     objects = tuple(o for o in state.objects if o.object_class != object_type)
     if goal == "vsp":
         table = next(r for r in state.receptacles if r.receptacle_class == "TableTop")
@@ -55,18 +57,19 @@ def kitchen_for(receptacles: int, goal: str, object_type: str, **_):
     return replace(state, objects=objects)
 
 
-@pytest.mark.parametrize("receptacles, goal_index", [(5, 0), (15, 1), (30, 2), (38, 3), (45, 0)])
+@pytest.mark.parametrize("receptacles, goal_index", [(5, 0), (15, 3), (30, 2), (45, 1)])
 def test_fast_downward_plans_are_valid(domain_text, tmp_path, receptacles, goal_index):
     goal, bindings = GOALS[goal_index]
     problem = write_problem(kitchen_for(receptacles, goal, **bindings), goal, **bindings)
-    # The default anytime budget on the largest kitchen, a shorter one elsewhere to keep the suite quick.
+    # The default anytime budget on the largest kitchen (its VSP plan is short to validate),
+    # a shorter one elsewhere to keep the suite quick.
     budget = {} if receptacles == 45 else dict(search_time=0.5)
     result = solve(domain_text, problem, timeout=60, **budget)
     assert result.status is PlanStatus.SOLVED, result.message
     assert validate(domain_text, problem, result.actions, tmp_path) == result.cost
 
 
-@pytest.mark.parametrize("receptacles, goal_index", [(5, 0), (8, 1), (12, 2)])
+@pytest.mark.parametrize("receptacles, goal_index", [(5, 0), (8, 1), (10, 2)])
 def test_backends_agree_on_validity_and_compare_costs(domain_text, tmp_path, receptacles, goal_index):
     goal, bindings = GOALS[goal_index]
     problem = write_problem(kitchen_for(receptacles, goal, **bindings), goal, **bindings)

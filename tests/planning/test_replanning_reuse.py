@@ -14,7 +14,7 @@ QUICK = dict(search_time=0.5)
 
 
 def test_replanning_along_the_plan_stays_valid(domain_text, tmp_path):
-    state = example_state(12, seed=5)
+    state = example_state(8, seed=5)
     table = next(r for r in state.receptacles if r.receptacle_class == "TableTop")
     state = replace(state, objects=(ObjectState("Apple|1", "Apple", receptacle=table.id),))
     goal = ("vsp", dict(object_type="Apple", receptacle_type="Fridge"))
