@@ -38,17 +38,30 @@ def main() -> None:
                 times.append(planner.solve(domain, problem).seconds * 1000)
                 warm.append(planner.solve(domain, problem).seconds * 1000)  # translation reused
                 planner.close()
-            rows.append(dict(receptacles=receptacles, positions=positions,
-                             cold_ms=statistics.median(times), cached_translation_ms=statistics.median(warm)))
+            rows.append(
+                dict(
+                    receptacles=receptacles,
+                    positions=positions,
+                    cold_ms=statistics.median(times),
+                    cached_translation_ms=statistics.median(warm),
+                )
+            )
             print(rows[-1], flush=True)
     (HERE / "encoding.json").write_text(json.dumps(rows, indent=1))
-    lines = ["# Cold call cost against the number of locations",
-             "", "Lazy greedy FF search, counting goal, median of 3 seeds, ms. "
-             "`python benchmarks/planning/encoding.py`.", "",
-             "| receptacles | opening positions | cold call (translate + search) | translation reused (search only) |",
-             "|---|---|---|---|"]
-    lines += [f"| {r['receptacles']} | {r['positions']} | {r['cold_ms']:.0f} | {r['cached_translation_ms']:.0f} |"
-              for r in rows]
+    lines = [
+        "# Cold call cost against the number of locations",
+        "",
+        "Lazy greedy FF search, counting goal, median of 3 seeds, ms. "
+        "`python benchmarks/planning/encoding.py`.",
+        "",
+        "| receptacles | opening positions | cold call (translate + search) "
+        "| translation reused (search only) |",
+        "|---|---|---|---|",
+    ]
+    lines += [
+        f"| {r['receptacles']} | {r['positions']} | {r['cold_ms']:.0f} | {r['cached_translation_ms']:.0f} |"
+        for r in rows
+    ]
     (HERE / "encoding.md").write_text("\n".join(lines) + "\n")
 
 

@@ -31,19 +31,41 @@ from hiprl.planning.examples import example_state, execute
 
 HERE = Path(__file__).resolve().parent
 GOAL = ("iqa_counting", {"object_type": "Mug"})  # the hardest goal: every capable receptacle checked
-LAZY_ANYTIME = ("let(h,ff(),iterated([lazy_greedy([h],preferred=[h]),lazy_wastar([h],preferred=[h],w=5),"
-                "lazy_wastar([h],preferred=[h],w=3),lazy_wastar([h],preferred=[h],w=2),"
-                "lazy_wastar([h],preferred=[h],w=1)],repeat_last=true))")
+LAZY_ANYTIME = (
+    "let(h,ff(),iterated([lazy_greedy([h],preferred=[h]),lazy_wastar([h],preferred=[h],w=5),"
+    "lazy_wastar([h],preferred=[h],w=3),lazy_wastar([h],preferred=[h],w=2),"
+    "lazy_wastar([h],preferred=[h],w=1)],repeat_last=true))"
+)
 
 #: name -> (backend, options, replans: False runs the cold call only)
 CONFIGS: dict[str, tuple[str, dict, bool]] = {
     # The starting point: a fresh translator process and one lazy greedy search at every call.
-    "fd_greedy_fresh": ("fast_downward", dict(search=GREEDY_SEARCH, search_time=None, translator="process",
-                                              reuse_translation=False, reuse_plan=False), True),
-    "fd_greedy_cached": ("fast_downward", dict(search=GREEDY_SEARCH, search_time=None, reuse_plan=False), True),
-    "fd_lazy_anytime2s_cached": ("fast_downward", dict(search=LAZY_ANYTIME, search_time=2.0, reuse_plan=False),
-                                 True),
-    "fd_anytime2s_cached": ("fast_downward", dict(search=DEFAULT_SEARCH, search_time=2.0, reuse_plan=False), True),
+    "fd_greedy_fresh": (
+        "fast_downward",
+        dict(
+            search=GREEDY_SEARCH,
+            search_time=None,
+            translator="process",
+            reuse_translation=False,
+            reuse_plan=False,
+        ),
+        True,
+    ),
+    "fd_greedy_cached": (
+        "fast_downward",
+        dict(search=GREEDY_SEARCH, search_time=None, reuse_plan=False),
+        True,
+    ),
+    "fd_lazy_anytime2s_cached": (
+        "fast_downward",
+        dict(search=LAZY_ANYTIME, search_time=2.0, reuse_plan=False),
+        True,
+    ),
+    "fd_anytime2s_cached": (
+        "fast_downward",
+        dict(search=DEFAULT_SEARCH, search_time=2.0, reuse_plan=False),
+        True,
+    ),
     "fd_default": ("fast_downward", {}, True),  # conf/planner/fast_downward.yaml's values
     # Best-cost reference: the default search with ten times the budget, cold call only.
     "fd_reference_20s": ("fast_downward", dict(search=DEFAULT_SEARCH, search_time=20.0), False),
@@ -71,9 +93,15 @@ def run_kitchen(config: str, receptacles: int, seed: int, steps: int, domain: st
     for step in range(steps + 1):
         problem = build_problem(state, GOAL[0], **GOAL[1])
         result = planner.solve(domain, problem.text)
-        calls.append(dict(kind="cold" if step == 0 else "on_plan", ms=result.seconds * 1000,
-                          status=str(result.status), total=None if result.cost is None else executed + result.cost,
-                          reused="previous plan" in result.message))
+        calls.append(
+            dict(
+                kind="cold" if step == 0 else "on_plan",
+                ms=result.seconds * 1000,
+                status=str(result.status),
+                total=None if result.cost is None else executed + result.cost,
+                reused="previous plan" in result.message,
+            )
+        )
         if result.status is not PlanStatus.SOLVED or not result.plan:
             break
         if step > 0:  # off-plan: the agent walked to another receptacle instead of the plan's first step
@@ -82,8 +110,9 @@ def run_kitchen(config: str, receptacles: int, seed: int, steps: int, domain: st
             others = sorted({r.location for r in state.receptacles} - {state.agent_location})
             detour = execute(state, GotoLocation("agent0", state.agent_location, rng.choice(others)))
             off = probe.solve(domain, build_problem(detour, GOAL[0], **GOAL[1]).text)
-            calls.append(dict(kind="off_plan", ms=off.seconds * 1000, status=str(off.status), total=None,
-                              reused=False))
+            calls.append(
+                dict(kind="off_plan", ms=off.seconds * 1000, status=str(off.status), total=None, reused=False)
+            )
         first = problem.resolve(result.plan[0])
         executed += state.distance(first.start, first.end) if isinstance(first, GotoLocation) else 1
         state = execute(state, first)
@@ -111,10 +140,18 @@ def summarise(runs: list[dict]) -> list[dict]:
                 if ms:
                     row[f"{kind}_median_ms"] = statistics.median(ms)
                     row[f"{kind}_p95_ms"] = _percentile(ms, 95)
-            ratios = [c["total"] / best[(r["receptacles"], r["seed"])] for r in group for c in r["calls"]
-                      if c["total"] is not None and c["kind"] != "off_plan"]
-            cold = [c["total"] / best[(r["receptacles"], r["seed"])] for r in group for c in r["calls"]
-                    if c["kind"] == "cold" and c["total"] is not None]
+            ratios = [
+                c["total"] / best[(r["receptacles"], r["seed"])]
+                for r in group
+                for c in r["calls"]
+                if c["total"] is not None and c["kind"] != "off_plan"
+            ]
+            cold = [
+                c["total"] / best[(r["receptacles"], r["seed"])]
+                for r in group
+                for c in r["calls"]
+                if c["kind"] == "cold" and c["total"] is not None
+            ]
             row["cost_ratio_median"] = statistics.median(ratios) if ratios else None
             row["cost_ratio_max"] = max(ratios) if ratios else None
             row["cold_cost_ratio_median"] = statistics.median(cold) if cold else None
@@ -137,7 +174,8 @@ def markdown(rows: list[dict], meta: dict) -> str:
     lines = [
         "# Replanning benchmark (planner backends)",
         "",
-        f"Machine: {meta['machine']}; goal: {meta['goal']}; {meta['seeds']} seeds x {meta['steps']} steps a size; "
+        f"Machine: {meta['machine']}; goal: {meta['goal']}; "
+        f"{meta['seeds']} seeds x {meta['steps']} steps a size; "
         f"command: `{meta['command']}`.",
         "",
         "Latency in ms (median / p95). cold: first call on a kitchen; on_plan: replan after executing the "
@@ -155,7 +193,8 @@ def markdown(rows: list[dict], meta: dict) -> str:
             f"| {fmt(row.get('on_plan_median_ms'))} / {fmt(row.get('on_plan_p95_ms'))} "
             f"| {fmt(row.get('off_plan_median_ms'))} / {fmt(row.get('off_plan_p95_ms'))} "
             f"| {fmt(row['cost_ratio_median'], 2)} / {fmt(row['cost_ratio_max'], 2)} "
-            f"| {fmt(row['cold_cost_ratio_median'], 2)} | {fmt(row['plan_reuse_rate'], 2)} |")
+            f"| {fmt(row['cold_cost_ratio_median'], 2)} | {fmt(row['plan_reuse_rate'], 2)} |"
+        )
     return "\n".join(lines) + "\n"
 
 
@@ -177,14 +216,23 @@ def main() -> None:
             for seed in range(args.seeds):
                 started = time.perf_counter()
                 runs.append(run_kitchen(config, size, seed, args.steps, domain, args.timeout))
-                print(f"{config:22s} {size:3d} receptacles seed {seed}: {time.perf_counter() - started:6.1f} s",
-                      flush=True)
-    meta = dict(machine=f"{platform.processor() or platform.machine()}, {platform.python_version()}",
-                goal=f"{GOAL[0]} {GOAL[1]}", seeds=args.seeds, steps=args.steps,
-                command="python benchmarks/planning/replanning.py " + " ".join(
-                    f"--{k} {' '.join(map(str, v)) if isinstance(v, list) else v}"
-                    for k, v in vars(args).items() if k != "out"),
-                default_config=default_options())
+                print(
+                    f"{config:22s} {size:3d} receptacles seed {seed}: {time.perf_counter() - started:6.1f} s",
+                    flush=True,
+                )
+    meta = dict(
+        machine=f"{platform.processor() or platform.machine()}, {platform.python_version()}",
+        goal=f"{GOAL[0]} {GOAL[1]}",
+        seeds=args.seeds,
+        steps=args.steps,
+        command="python benchmarks/planning/replanning.py "
+        + " ".join(
+            f"--{k} {' '.join(map(str, v)) if isinstance(v, list) else v}"
+            for k, v in vars(args).items()
+            if k != "out"
+        ),
+        default_config=default_options(),
+    )
     rows = summarise(runs)
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "results.json").write_text(json.dumps(dict(meta=meta, summary=rows, runs=runs), indent=1))

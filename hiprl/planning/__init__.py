@@ -25,10 +25,23 @@ from hiprl.planning.backends.fast_downward import FastDownwardPlanner
 from hiprl.planning.goals import GoalTemplate, available_goals, load_goal, type_constant
 from hiprl.planning.pddl import DOMAIN_PATH, load_domain, load_problem, normalise_domain, normalise_problem
 from hiprl.planning.problem import (
-    NameMap, ObjectState, PlanningProblem, PlanningState, ReceptacleState, build_problem, write_problem,
+    NameMap,
+    ObjectState,
+    PlanningProblem,
+    PlanningState,
+    ReceptacleState,
+    build_problem,
+    write_problem,
 )
 from hiprl.planning.result import (
-    CloseObject, GotoLocation, OpenObject, PickupObject, PlanAction, PlanResult, PlanStatus, PutObject,
+    CloseObject,
+    GotoLocation,
+    OpenObject,
+    PickupObject,
+    PlanAction,
+    PlanResult,
+    PlanStatus,
+    PutObject,
     parse_action,
 )
 from hiprl.planning.sexpr import PddlError
@@ -36,8 +49,13 @@ from hiprl.planning.sexpr import PddlError
 DEFAULT_TIMEOUT = 30.0
 
 
-def solve(domain_text: str, problem_text: str, planner: str = "fast_downward",
-          timeout: float = DEFAULT_TIMEOUT, **options) -> PlanResult:
+def solve(
+    domain_text: str,
+    problem_text: str,
+    planner: str = "fast_downward",
+    timeout: float = DEFAULT_TIMEOUT,
+    **options,
+) -> PlanResult:
     """Solve with a backend by name; an unknown name or option raises ValueError, nothing else does."""
     backend = get_planner(planner, **options)
     try:
@@ -47,10 +65,36 @@ def solve(domain_text: str, problem_text: str, planner: str = "fast_downward",
 
 
 __all__ = [
-    "DOMAIN_PATH", "PLANNERS", "CloseObject", "EnhspPlanner", "FastDownwardPlanner", "GoalTemplate",
-    "GotoLocation", "NameMap", "ObjectState", "OpenObject", "PddlError", "PickupObject", "PlanAction",
-    "PlanResult", "PlanStatus", "Planner", "PlanningProblem", "PlanningState", "PutObject",
-    "ReceptacleState", "available_goals", "build_problem", "get_planner", "load_domain", "load_goal",
-    "load_problem", "normalise_domain", "normalise_problem", "parse_action", "solve", "type_constant",
+    "DOMAIN_PATH",
+    "PLANNERS",
+    "CloseObject",
+    "EnhspPlanner",
+    "FastDownwardPlanner",
+    "GoalTemplate",
+    "GotoLocation",
+    "NameMap",
+    "ObjectState",
+    "OpenObject",
+    "PddlError",
+    "PickupObject",
+    "PlanAction",
+    "PlanResult",
+    "PlanStatus",
+    "Planner",
+    "PlanningProblem",
+    "PlanningState",
+    "PutObject",
+    "ReceptacleState",
+    "available_goals",
+    "build_problem",
+    "get_planner",
+    "load_domain",
+    "load_goal",
+    "load_problem",
+    "normalise_domain",
+    "normalise_problem",
+    "parse_action",
+    "solve",
+    "type_constant",
     "write_problem",
 ]

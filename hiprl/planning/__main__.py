@@ -22,7 +22,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("domain", help="PDDL domain file (Metric-FF dialect accepted)")
     parser.add_argument("problem", help="PDDL problem file")
     parser.add_argument("--planner", default="fast_downward", choices=sorted(PLANNERS))
-    parser.add_argument("--timeout", type=float, default=DEFAULT_TIMEOUT, help="seconds (default %(default)s)")
+    parser.add_argument(
+        "--timeout", type=float, default=DEFAULT_TIMEOUT, help="seconds (default %(default)s)"
+    )
     args = parser.parse_args(argv)
     if args.timeout <= 0:
         parser.error(f"--timeout must be positive, got {args.timeout:g}")

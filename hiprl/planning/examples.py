@@ -31,8 +31,9 @@ def receptacle_classes(count: int, rng: random.Random) -> list[str]:
     return fixed + ["TableTop"] * tables + ["StoveBurner"] * burners + ["Cabinet"] * cabinets
 
 
-def example_state(receptacles: int, seed: int = 0, known_objects: int | None = None,
-                  positions: int | None = None) -> PlanningState:
+def example_state(
+    receptacles: int, seed: int = 0, known_objects: int | None = None, positions: int | None = None
+) -> PlanningState:
     """`positions`: how many distinct opening positions the receptacles share (default: one each;
     AI2-THOR's kitchens have about 0.7 per receptacle, e.g. 47 receptacles at 27 to 30)."""
     rng = random.Random(seed)
@@ -43,31 +44,40 @@ def example_state(receptacles: int, seed: int = 0, known_objects: int | None = N
     position = dict(zip(locations, [agent_cell, *pose_cells]))
     pose_of = [f"pose{i if i < positions else rng.randrange(positions)}" for i in range(receptacles)]
     distances = {
-        (a, b): _steps(position[a], position[b])
-        for i, a in enumerate(locations) for b in locations[i + 1:]
+        (a, b): _steps(position[a], position[b]) for i, a in enumerate(locations) for b in locations[i + 1 :]
     }
     states = []
     for index, cls in enumerate(receptacle_classes(receptacles, rng)):
-        states.append(ReceptacleState(id=f"{cls}|{index}", receptacle_class=cls, location=pose_of[index],
-                                      checked=cls not in OPENABLE_CLASSES and rng.random() < 0.5))
+        states.append(
+            ReceptacleState(
+                id=f"{cls}|{index}",
+                receptacle_class=cls,
+                location=pose_of[index],
+                checked=cls not in OPENABLE_CLASSES and rng.random() < 0.5,
+            )
+        )
     objects = []
-    open_receptacles = [r for r in states if r.receptacle_class not in OPENABLE_CLASSES
-                        and CAN_CONTAIN[r.receptacle_class]]
+    open_receptacles = [
+        r for r in states if r.receptacle_class not in OPENABLE_CLASSES and CAN_CONTAIN[r.receptacle_class]
+    ]
     count = known_objects if known_objects is not None else max(1, receptacles // 5)
     for index in range(count if open_receptacles else 0):
         holder = rng.choice(open_receptacles)
         cls = rng.choice(sorted(CAN_CONTAIN[holder.receptacle_class]))
         objects.append(ObjectState(id=f"{cls}|{index}", object_class=cls, receptacle=holder.id))
-    return PlanningState(agent_location="start", locations=tuple(locations), distances=distances,
-                         receptacles=tuple(states), objects=tuple(objects))
+    return PlanningState(
+        agent_location="start",
+        locations=tuple(locations),
+        distances=distances,
+        receptacles=tuple(states),
+        objects=tuple(objects),
+    )
 
 
 def _steps(a: tuple[int, int], b: tuple[int, int]) -> int:
     dx, dz = abs(a[0] - b[0]), abs(a[1] - b[1])
     turns = (dx > 0) + (dz > 0)  # face along x, then along z
     return dx + dz + turns
-
-
 
 
 def execute(state: PlanningState, step: PlanAction) -> PlanningState:
@@ -93,5 +103,10 @@ def execute(state: PlanningState, step: PlanAction) -> PlanningState:
         objects[step.obj] = replace(objects[step.obj], receptacle=step.receptacle)
         receptacles[step.receptacle] = replace(receptacles[step.receptacle], full=True)
         held = None
-    return replace(state, agent_location=location, receptacles=tuple(receptacles.values()),
-                   objects=tuple(objects.values()), held=held)
+    return replace(
+        state,
+        agent_location=location,
+        receptacles=tuple(receptacles.values()),
+        objects=tuple(objects.values()),
+        held=held,
+    )

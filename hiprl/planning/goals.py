@@ -41,17 +41,23 @@ class GoalTemplate:
     placeholders: frozenset[str]
 
     @classmethod
-    def from_text(cls, text: str, source: str = "<goal>", name: str = "goal") -> "GoalTemplate":
+    def from_text(cls, text: str, source: str = "<goal>", name: str = "goal") -> GoalTemplate:
         used = set()
         for line_no, line in enumerate(text.splitlines(), start=1):
             code = line.split(";", 1)[0]
             for match in _PLACEHOLDER.finditer(code):
                 if match.group(1) not in PLACEHOLDERS:
-                    raise PddlError(source, line_no, f"unknown placeholder {match.group(0)} "
-                                    f"(known: {', '.join('{%s}' % p for p in PLACEHOLDERS)})")
+                    raise PddlError(
+                        source,
+                        line_no,
+                        f"unknown placeholder {match.group(0)} "
+                        f"(known: {', '.join('{%s}' % p for p in PLACEHOLDERS)})",
+                    )
                 used.add(match.group(1))
             if "{" in _PLACEHOLDER.sub("", code) or "}" in _PLACEHOLDER.sub("", code):
-                raise PddlError(source, line_no, "unbalanced '{' or '}' (placeholders look like {object_type})")
+                raise PddlError(
+                    source, line_no, "unbalanced '{' or '}' (placeholders look like {object_type})"
+                )
         goal = parse(_PLACEHOLDER.sub("placeholder", text), source)
         if goal.head() != ":goal" or len(goal) != 2:
             raise PddlError(source, goal.line, "a goal template holds exactly one '(:goal CONDITION)'")
@@ -65,8 +71,9 @@ class GoalTemplate:
         for key, value in bindings.items():
             allowed = PLACEHOLDERS.get(key)
             if allowed is None:
-                raise ValueError(f"{self.source}: unknown goal binding {key!r} "
-                                 f"(known: {', '.join(PLACEHOLDERS)})")
+                raise ValueError(
+                    f"{self.source}: unknown goal binding {key!r} (known: {', '.join(PLACEHOLDERS)})"
+                )
             if value not in allowed:
                 raise ValueError(f"{self.source}: {key}={value!r} is not one of {', '.join(allowed)}")
         code = "\n".join(line.split(";", 1)[0].rstrip() for line in self.text.splitlines())
@@ -83,8 +90,9 @@ def load_goal(name_or_path: str | Path) -> GoalTemplate:
     if not path.suffix and not path.exists():
         path = GOALS_DIR / f"{name_or_path}.pddl"
         if not path.exists():
-            raise ValueError(f"unknown goal template {str(name_or_path)!r} "
-                             f"(available: {', '.join(available_goals())})")
+            raise ValueError(
+                f"unknown goal template {str(name_or_path)!r} (available: {', '.join(available_goals())})"
+            )
     try:
         text = path.read_text()
     except OSError as error:

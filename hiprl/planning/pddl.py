@@ -40,23 +40,43 @@ _PROBLEM_SECTIONS = (":domain", ":requirements", ":objects", ":init", ":goal", "
 _ACTION_KEYS = (":parameters", ":precondition", ":effect")
 
 _STANDARD_REQUIREMENTS = (
-    ":strips", ":typing", ":negative-preconditions", ":disjunctive-preconditions",
-    ":equality", ":existential-preconditions", ":universal-preconditions",
-    ":quantified-preconditions", ":conditional-effects", ":adl", ":derived-predicates",
-    ":action-costs", ":negation",
+    ":strips",
+    ":typing",
+    ":negative-preconditions",
+    ":disjunctive-preconditions",
+    ":equality",
+    ":existential-preconditions",
+    ":universal-preconditions",
+    ":quantified-preconditions",
+    ":conditional-effects",
+    ":adl",
+    ":derived-predicates",
+    ":action-costs",
+    ":negation",
 )
 #: Metric-FF domains declare these for their cost function alone.
 _NUMERIC_REQUIREMENTS = frozenset({":fluents", ":numeric-fluents"})
 #: What :adl already promises.
-_ADL_COVERS = frozenset({
-    ":strips", ":typing", ":negative-preconditions", ":disjunctive-preconditions", ":equality",
-    ":existential-preconditions", ":universal-preconditions", ":quantified-preconditions",
-    ":conditional-effects",
-})
+_ADL_COVERS = frozenset(
+    {
+        ":strips",
+        ":typing",
+        ":negative-preconditions",
+        ":disjunctive-preconditions",
+        ":equality",
+        ":existential-preconditions",
+        ":universal-preconditions",
+        ":quantified-preconditions",
+        ":conditional-effects",
+    }
+)
 _CONDITION_REQUIREMENTS = {
-    "not": ":negative-preconditions", "or": ":disjunctive-preconditions",
-    "imply": ":disjunctive-preconditions", "exists": ":existential-preconditions",
-    "forall": ":universal-preconditions", "=": ":equality",
+    "not": ":negative-preconditions",
+    "or": ":disjunctive-preconditions",
+    "imply": ":disjunctive-preconditions",
+    "exists": ":existential-preconditions",
+    "forall": ":universal-preconditions",
+    "=": ":equality",
 }
 _EFFECT_REQUIREMENTS = {"when": ":conditional-effects", "forall": ":conditional-effects"}
 
@@ -99,7 +119,8 @@ def normalise_domain(text: str, source: str = "<domain>") -> str:
     if ":types" in sections:
         sections[":types"] = _without_root_type(sections[":types"])
     sections[":requirements"] = _requirements(
-        sections.get(":requirements"), sections, bodies, has_cost=_has_cost(sections), source=source)
+        sections.get(":requirements"), sections, bodies, has_cost=_has_cost(sections), source=source
+    )
     ordered = [sections[key] for key in _DOMAIN_SECTIONS if key in sections]
     return _render(SList([Atom("define", 0), SList([Atom("domain", 0), Atom(name, 0)])]), ordered + bodies)
 
@@ -120,8 +141,9 @@ def normalise_problem(text: str, source: str = "<problem>") -> str:
     init = sections[":init"]
     cost_initialised = any(_is_cost_assignment(fact) for fact in init[1:])
     if ":metric" not in sections and cost_initialised:
-        sections[":metric"] = SList([Atom(":metric", 0), Atom("minimize", 0),
-                                     SList([Atom(COST_FUNCTION, 0)])])
+        sections[":metric"] = SList(
+            [Atom(":metric", 0), Atom("minimize", 0), SList([Atom(COST_FUNCTION, 0)])]
+        )
     if ":metric" in sections and not cost_initialised:
         init.append(SList([Atom("=", 0), SList([Atom(COST_FUNCTION, 0)]), Atom("0", 0)]))
     ordered = [sections[key] for key in _PROBLEM_SECTIONS if key in sections]
@@ -139,8 +161,12 @@ def _already_normal(text: str) -> bool:
     if ";" in lowered or text.count("(") != text.count(")") or _OTHER_COST_SPELLING.search(lowered):
         return False
     starts = [lowered.find(f"({key}") for key in (":domain", ":objects", ":init", ":goal", ":metric")]
-    return (min(starts) >= 0 and starts == sorted(starts) and "(:requirements" not in lowered
-            and "(= (total-cost) 0)" in lowered)
+    return (
+        min(starts) >= 0
+        and starts == sorted(starts)
+        and "(:requirements" not in lowered
+        and "(= (total-cost) 0)" in lowered
+    )
 
 
 def _render(header: SList, blocks: list[SList]) -> str:
@@ -151,14 +177,20 @@ def _render(header: SList, blocks: list[SList]) -> str:
 def _header(root: SList, kind: str, source: str) -> str:
     if root.head() != "define":
         raise PddlError(source, root.line, f"expected '(define ({kind} NAME) ...)'")
-    if len(root) < 2 or not isinstance(root[1], SList) or root[1].head() != kind or len(root[1]) != 2 \
-            or not isinstance(root[1][1], Atom):
+    if (
+        len(root) < 2
+        or not isinstance(root[1], SList)
+        or root[1].head() != kind
+        or len(root[1]) != 2
+        or not isinstance(root[1][1], Atom)
+    ):
         raise PddlError(source, root.line, f"expected '({kind} NAME)' after 'define'")
     return root[1][1].text
 
 
-def _split_sections(blocks: list[SExpr], sections: tuple[str, ...], bodies: tuple[str, ...],
-                    source: str) -> tuple[dict[str, SList], list[SList]]:
+def _split_sections(
+    blocks: list[SExpr], sections: tuple[str, ...], bodies: tuple[str, ...], source: str
+) -> tuple[dict[str, SList], list[SList]]:
     """Named sections (each at most once) and, in their order, action/axiom bodies."""
     found: dict[str, SList] = {}
     found_bodies: list[SList] = []
@@ -184,8 +216,11 @@ def _check_action(action: SList, source: str) -> None:
     items = action[2:]
     for key, _ in zip(items[::2], items[1::2]):
         if not isinstance(key, Atom) or key.text not in _ACTION_KEYS:
-            raise PddlError(source, getattr(key, "line", action.line),
-                            f"unsupported construct {_flat_short(key)} in action {action[1].text}")
+            raise PddlError(
+                source,
+                getattr(key, "line", action.line),
+                f"unsupported construct {_flat_short(key)} in action {action[1].text}",
+            )
     if len(items) % 2:
         raise PddlError(source, action.line, f"action {action[1].text}: a key without a value")
 
@@ -201,8 +236,10 @@ def _cost_spelling(functions: SList | None) -> str | None:
 
 
 def _has_cost(sections: dict[str, SList]) -> bool:
-    return any(isinstance(d, SList) and d.head() == COST_FUNCTION and len(d) == 1
-               for d in sections.get(":functions", [])[1:])
+    return any(
+        isinstance(d, SList) and d.head() == COST_FUNCTION and len(d) == 1
+        for d in sections.get(":functions", [])[1:]
+    )
 
 
 def _rename_atoms(expr: SExpr, old: str, new: str) -> None:
@@ -235,8 +272,9 @@ def _without_root_type(types: SList) -> SList:
     return kept
 
 
-def _requirements(declared: SList | None, sections: dict[str, SList], bodies: list[SList],
-                  has_cost: bool, source: str) -> SList:
+def _requirements(
+    declared: SList | None, sections: dict[str, SList], bodies: list[SList], has_cost: bool, source: str
+) -> SList:
     names: list[str] = []
     for item in (declared or [])[1:]:
         text = item.text if isinstance(item, Atom) else None
@@ -280,8 +318,13 @@ def _keywords(exprs, table: dict[str, str]):
 
 
 def _is_cost_assignment(fact: SExpr) -> bool:
-    return (isinstance(fact, SList) and fact.head() == "=" and len(fact) == 3
-            and isinstance(fact[1], SList) and fact[1].head() == COST_FUNCTION)
+    return (
+        isinstance(fact, SList)
+        and fact.head() == "="
+        and len(fact) == 3
+        and isinstance(fact[1], SList)
+        and fact[1].head() == COST_FUNCTION
+    )
 
 
 def _flat_short(expr: SExpr) -> str:

@@ -18,8 +18,8 @@ per ordered pair, so every extra location costs grounding time for nothing.
 from __future__ import annotations
 
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Mapping
 
 from hiprl.ontology import CAN_CONTAIN, IQUAD_RECEPTACLE_CLASSES, OPENABLE_CLASSES, SMALL_OBJECT_CLASSES
 from hiprl.planning.goals import GoalTemplate, load_goal, type_constant
@@ -28,11 +28,40 @@ from hiprl.planning.result import PlanAction, PlanResult
 AGENT = "agent0"
 DOMAIN_NAME = "qa_vsp_task"
 #: Words some planners' grammars reserve (PDDL keywords, PDDL+ and temporal terms): never used as names.
-RESERVED_WORDS = frozenset({
-    "and", "or", "not", "imply", "when", "forall", "exists", "either", "object", "number", "increase",
-    "decrease", "assign", "scale-up", "scale-down", "minimize", "maximize", "start", "end", "at", "over",
-    "all", "total-time", "total-cost", "define", "domain", "problem", "process", "event", "preference",
-})
+RESERVED_WORDS = frozenset(
+    {
+        "and",
+        "or",
+        "not",
+        "imply",
+        "when",
+        "forall",
+        "exists",
+        "either",
+        "object",
+        "number",
+        "increase",
+        "decrease",
+        "assign",
+        "scale-up",
+        "scale-down",
+        "minimize",
+        "maximize",
+        "start",
+        "end",
+        "at",
+        "over",
+        "all",
+        "total-time",
+        "total-cost",
+        "define",
+        "domain",
+        "problem",
+        "process",
+        "event",
+        "preference",
+    }
+)
 
 
 @dataclass(frozen=True)
@@ -125,8 +154,14 @@ class PlanningProblem:
         return tuple(self.resolve(step) for step in result.plan)
 
 
-def build_problem(state: PlanningState, goal: GoalTemplate | str, *, domain_name: str = DOMAIN_NAME,
-                  problem_name: str = "hiprl_state", **bindings: str) -> PlanningProblem:
+def build_problem(
+    state: PlanningState,
+    goal: GoalTemplate | str,
+    *,
+    domain_name: str = DOMAIN_NAME,
+    problem_name: str = "hiprl_state",
+    **bindings: str,
+) -> PlanningProblem:
     """The PDDL problem for `state` and `goal` (a template, a template name or path, or goal text)."""
     goal_text = _goal_text(goal, bindings)
     _check(state)
@@ -153,9 +188,16 @@ def build_problem(state: PlanningState, goal: GoalTemplate | str, *, domain_name
         name = rec[r.id]
         init.append(f"(receptacleatlocation {name} {loc[r.location]})")
         init.append(f"(receptacletype {name} {type_constant(r.receptacle_class)})")
-        init += [f"({fact} {name})" for fact, holds in
-                 (("openable", r.is_openable), ("opened", r.opened), ("checked", r.checked), ("full", r.full))
-                 if holds]
+        init += [
+            f"({fact} {name})"
+            for fact, holds in (
+                ("openable", r.is_openable),
+                ("opened", r.opened),
+                ("checked", r.checked),
+                ("full", r.full),
+            )
+            if holds
+        ]
     receptacle_location = {r.id: r.location for r in state.receptacles}
     for o in state.objects:
         init.append(f"(objecttype {obj[o.id]} {type_constant(o.object_class)})")
@@ -164,21 +206,26 @@ def build_problem(state: PlanningState, goal: GoalTemplate | str, *, domain_name
             init.append(f"(inreceptacle {obj[o.id]} {rec[o.receptacle]})")
             init.append(f"(objectatlocation {obj[o.id]} {loc[where]})")
     for rclass, oclasses in CAN_CONTAIN.items():
-        init += [f"(cancontain {type_constant(rclass)} {type_constant(oclass)})"
-                 for oclass in SMALL_OBJECT_CLASSES if oclass in oclasses]
+        init += [
+            f"(cancontain {type_constant(rclass)} {type_constant(oclass)})"
+            for oclass in SMALL_OBJECT_CLASSES
+            if oclass in oclasses
+        ]
     init += [f"(= (distance {loc[a]} {loc[b]}) {state.distance(a, b)})" for a in locations for b in locations]
     init.append("(= (total-cost) 0)")
 
-    text = "\n".join([
-        f"(define (problem {problem_name})",
-        f"  (:domain {domain_name})",
-        "  (:objects\n" + "\n".join(f"    {line}" for line in objects if line) + ")",
-        "  (:init\n" + "\n".join(f"    {fact}" for fact in init) + ")",
-        "  " + goal_text.strip().lower().replace("\n", "\n  "),
-        "  (:metric minimize (total-cost))",
-        ")",
-        "",
-    ])
+    text = "\n".join(
+        [
+            f"(define (problem {problem_name})",
+            f"  (:domain {domain_name})",
+            "  (:objects\n" + "\n".join(f"    {line}" for line in objects if line) + ")",
+            "  (:init\n" + "\n".join(f"    {fact}" for fact in init) + ")",
+            "  " + goal_text.strip().lower().replace("\n", "\n  "),
+            "  (:metric minimize (total-cost))",
+            ")",
+            "",
+        ]
+    )
     return PlanningProblem(text=text, names=names)
 
 
@@ -203,21 +250,28 @@ def _check(state: PlanningState) -> None:
         raise ValueError(f"agent location {state.agent_location!r} is not among the state's locations")
     for r in state.receptacles:
         if r.receptacle_class not in IQUAD_RECEPTACLE_CLASSES:
-            raise ValueError(f"receptacle {r.id!r}: class {r.receptacle_class!r} is not an IQUAD class "
-                             f"({', '.join(IQUAD_RECEPTACLE_CLASSES)})")
+            raise ValueError(
+                f"receptacle {r.id!r}: class {r.receptacle_class!r} is not an IQUAD class "
+                f"({', '.join(IQUAD_RECEPTACLE_CLASSES)})"
+            )
         if r.location not in known_locations:
-            raise ValueError(f"receptacle {r.id!r}: location {r.location!r} is not among the state's locations")
+            raise ValueError(
+                f"receptacle {r.id!r}: location {r.location!r} is not among the state's locations"
+            )
     for o in state.objects:
         if o.object_class not in SMALL_OBJECT_CLASSES:
-            raise ValueError(f"object {o.id!r}: class {o.object_class!r} is not one of "
-                             f"{', '.join(SMALL_OBJECT_CLASSES)}")
+            raise ValueError(
+                f"object {o.id!r}: class {o.object_class!r} is not one of {', '.join(SMALL_OBJECT_CLASSES)}"
+            )
         if o.receptacle is None and o.id != state.held:
             raise ValueError(f"object {o.id!r} is in no receptacle but the agent does not hold it")
         if o.receptacle is not None:
             if o.receptacle not in receptacle_ids:
                 raise ValueError(f"object {o.id!r}: unknown receptacle {o.receptacle!r}")
             if o.location is not None and o.location not in known_locations:
-                raise ValueError(f"object {o.id!r}: location {o.location!r} is not among the state's locations")
+                raise ValueError(
+                    f"object {o.id!r}: location {o.location!r} is not among the state's locations"
+                )
     if state.held is not None and state.held not in object_ids:
         raise ValueError(f"held object {state.held!r} is not among the known objects")
 

@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import enum
+from collections.abc import Callable
 from dataclasses import dataclass, field, fields, replace
-from typing import Callable, ClassVar
+from typing import ClassVar
 
 
 class PlanStatus(str, enum.Enum):
@@ -31,7 +32,7 @@ class PlanAction:
     def to_pddl(self) -> str:
         return "(" + " ".join([self.pddl_name, *(getattr(self, f.name) for f in fields(self))]) + ")"
 
-    def resolved(self, to_id: Callable[[str], str]) -> "PlanAction":
+    def resolved(self, to_id: Callable[[str], str]) -> PlanAction:
         """The same action with every argument mapped, e.g. PDDL names back to simulator ids."""
         return replace(self, **{f.name: to_id(getattr(self, f.name)) for f in fields(self)})
 

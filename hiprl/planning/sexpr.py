@@ -64,8 +64,11 @@ def parse(text: str, source: str) -> SList:
     if stack:
         raise PddlError(source, stack[-1].line, "'(' is never closed")
     if len(top) != 1:
-        raise PddlError(source, top[1].line if top else None,
-                        "expected exactly one top-level block" if top else "no PDDL block found")
+        raise PddlError(
+            source,
+            top[1].line if top else None,
+            "expected exactly one top-level block" if top else "no PDDL block found",
+        )
     return top[0]
 
 

@@ -3,19 +3,25 @@
 from __future__ import annotations
 
 import pytest
+from conftest import goal_holds
 
 from hiprl.planning import (
-    GoalTemplate, ObjectState, PddlError, PlanningState, ReceptacleState, available_goals, load_goal,
+    GoalTemplate,
+    ObjectState,
+    PddlError,
+    PlanningState,
+    ReceptacleState,
+    available_goals,
+    load_goal,
     write_problem,
 )
-
-from conftest import goal_holds
 
 LOCATIONS = ("here", "by_fridge", "by_cabinet", "by_table", "by_sink")
 
 
 def kitchen(*, fridge=(), cabinet=(), table=(), objects=(), held=None) -> PlanningState:
     """A fridge, a cabinet, a table top and a sink; flags like "checked"/"opened" set per receptacle."""
+
     def receptacle(rid, cls, loc, flags):
         return ReceptacleState(rid, cls, loc, opened="opened" in flags, checked="checked" in flags)
 
@@ -52,26 +58,34 @@ def test_existence(domain_text, tmp_path):
     goal = load_goal("iqa_existence")
     assert holds(domain_text, tmp_path, goal, kitchen(objects=[mug_in("CounterTop|1")]), object_type="Mug")
     # A mug-capable receptacle unchecked: not yet.
-    assert not holds(domain_text, tmp_path, goal, kitchen(fridge=("checked",), table=("checked",)),
-                     object_type="Mug")
+    assert not holds(
+        domain_text, tmp_path, goal, kitchen(fridge=("checked",), table=("checked",)), object_type="Mug"
+    )
     assert holds(domain_text, tmp_path, goal, kitchen(**ALL_CHECKED), object_type="Mug")
     # Everything checked but the fridge left open: not yet.
     open_fridge = dict(ALL_CHECKED, fridge=("checked", "opened"))
     assert not holds(domain_text, tmp_path, goal, kitchen(**open_fridge), object_type="Mug")
     # Bread cannot be in a cabinet: the unchecked cabinet does not matter.
-    assert holds(domain_text, tmp_path, goal, kitchen(fridge=("checked",), table=("checked",)),
-                 object_type="Bread")
+    assert holds(
+        domain_text, tmp_path, goal, kitchen(fridge=("checked",), table=("checked",)), object_type="Bread"
+    )
 
 
 def test_counting_needs_every_capable_receptacle_checked(domain_text, tmp_path):
     goal = load_goal("iqa_counting")
     mug_known = [mug_in("CounterTop|1")]
-    assert not holds(domain_text, tmp_path, goal, kitchen(table=("checked",), objects=mug_known),
-                     object_type="Mug")
+    assert not holds(
+        domain_text, tmp_path, goal, kitchen(table=("checked",), objects=mug_known), object_type="Mug"
+    )
     assert not holds(domain_text, tmp_path, goal, kitchen(**dict(ALL_CHECKED, cabinet=())), object_type="Mug")
     assert holds(domain_text, tmp_path, goal, kitchen(**ALL_CHECKED, objects=mug_known), object_type="Mug")
-    assert not holds(domain_text, tmp_path, goal, kitchen(**dict(ALL_CHECKED, cabinet=("checked", "opened"))),
-                     object_type="Mug")
+    assert not holds(
+        domain_text,
+        tmp_path,
+        goal,
+        kitchen(**dict(ALL_CHECKED, cabinet=("checked", "opened"))),
+        object_type="Mug",
+    )
 
 
 def test_contains_looks_only_at_the_named_class(domain_text, tmp_path):
@@ -89,7 +103,9 @@ def test_vsp_needs_the_object_in_the_target_with_everything_closed(domain_text, 
     bind = dict(object_type="Mug", receptacle_type="Sink")
     assert holds(domain_text, tmp_path, goal, kitchen(objects=[mug_in("Sink|1")]), **bind)
     assert not holds(domain_text, tmp_path, goal, kitchen(objects=[mug_in("CounterTop|1")]), **bind)
-    assert not holds(domain_text, tmp_path, goal, kitchen(fridge=("opened",), objects=[mug_in("Sink|1")]), **bind)
+    assert not holds(
+        domain_text, tmp_path, goal, kitchen(fridge=("opened",), objects=[mug_in("Sink|1")]), **bind
+    )
     held = kitchen(objects=[ObjectState("Mug|1", "Mug", receptacle=None)], held="Mug|1")
     assert not holds(domain_text, tmp_path, goal, held, **bind)
 

@@ -38,24 +38,37 @@ def test_loose_domain_is_read():
 
 
 def test_problem_gets_metric_and_cost_spelling():
-    problem = "(define (problem p) (:domain tiny) (:objects a - thing) (:init (At a) (= (totalCost) 0))" \
-              " (:goal (Done)))"
+    problem = (
+        "(define (problem p) (:domain tiny) (:objects a - thing) (:init (At a) (= (totalCost) 0))"
+        " (:goal (Done)))"
+    )
     text = normalise_problem(problem)
     assert "(= (total-cost) 0)" in text and "(:metric minimize (total-cost))" in text
 
 
-@pytest.mark.parametrize("text, message", [
-    ("(define (domain d)\n  (:predicates (p))\n  (:action a :parameters () :effect (p))",
-     r"mine\.pddl:1: '\(' is never closed"),
-    ("(define (domain d))\n)", r"mine\.pddl:2: unmatched '\)'"),
-    ("(define (domain d)\n  (:durative-action move :parameters ()))",
-     r"mine\.pddl:2: unsupported construct \(:durative-action ...\)"),
-    ("(define (domain d)\n  (:requirements :strips\n :durative-actions))",
-     r"mine\.pddl:3: unsupported requirement ':durative-actions'"),
-    ("(define (domain d)\n (:action a\n  :parameters ()\n  :duration 3))",
-     r"mine\.pddl:4: unsupported construct ':duration' in action a"),
-    ("(domain d)", r"mine\.pddl:1: expected '\(define \(domain NAME\) \.\.\.\)'"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        (
+            "(define (domain d)\n  (:predicates (p))\n  (:action a :parameters () :effect (p))",
+            r"mine\.pddl:1: '\(' is never closed",
+        ),
+        ("(define (domain d))\n)", r"mine\.pddl:2: unmatched '\)'"),
+        (
+            "(define (domain d)\n  (:durative-action move :parameters ()))",
+            r"mine\.pddl:2: unsupported construct \(:durative-action ...\)",
+        ),
+        (
+            "(define (domain d)\n  (:requirements :strips\n :durative-actions))",
+            r"mine\.pddl:3: unsupported requirement ':durative-actions'",
+        ),
+        (
+            "(define (domain d)\n (:action a\n  :parameters ()\n  :duration 3))",
+            r"mine\.pddl:4: unsupported construct ':duration' in action a",
+        ),
+        ("(domain d)", r"mine\.pddl:1: expected '\(define \(domain NAME\) \.\.\.\)'"),
+    ],
+)
 def test_unreadable_domain_fails_in_one_line(tmp_path, text, message):
     path = tmp_path / "mine.pddl"
     path.write_text(text)

@@ -9,13 +9,19 @@ import time
 from dataclasses import replace
 
 import pytest
+from conftest import validate
 
 from hiprl.planning import (
-    DOMAIN_PATH, EnhspPlanner, FastDownwardPlanner, ObjectState, PlanStatus, get_planner, solve, write_problem,
+    DOMAIN_PATH,
+    EnhspPlanner,
+    FastDownwardPlanner,
+    ObjectState,
+    PlanStatus,
+    get_planner,
+    solve,
+    write_problem,
 )
 from hiprl.planning.examples import example_state
-
-from conftest import validate
 
 # The paper's example goal, verbatim from its appendix.
 APPENDIX_GOAL = """(:goal
@@ -38,10 +44,12 @@ APPENDIX_GOAL = """(:goal
   )
 )"""
 
-GOALS = [("iqa_counting", dict(object_type="Mug")),
-         ("vsp", dict(object_type="Apple", receptacle_type="Fridge")),
-         ("iqa_contains", dict(object_type="Bowl", receptacle_type="Cabinet")),
-         ("iqa_existence", dict(object_type="Spoon"))]
+GOALS = [
+    ("iqa_counting", dict(object_type="Mug")),
+    ("vsp", dict(object_type="Apple", receptacle_type="Fridge")),
+    ("iqa_contains", dict(object_type="Bowl", receptacle_type="Cabinet")),
+    ("iqa_existence", dict(object_type="Spoon")),
+]
 
 
 def kitchen_for(receptacles: int, goal: str, object_type: str, **_):
@@ -104,8 +112,9 @@ def test_goal_already_true_is_an_empty_plan(domain_text):
 @pytest.mark.parametrize("name", ["fast_downward", "enhsp"])
 def test_unsolvable(domain_text, name):
     # VSP with no mug known: no plan can put one in the sink.
-    problem = write_problem(example_state(8, seed=1, known_objects=0), "vsp", object_type="Mug",
-                            receptacle_type="Sink")
+    problem = write_problem(
+        example_state(8, seed=1, known_objects=0), "vsp", object_type="Mug", receptacle_type="Sink"
+    )
     result = solve(domain_text, problem, planner=name, timeout=30)
     assert result.status is PlanStatus.UNSOLVABLE, result.message
 
@@ -142,12 +151,18 @@ def fake_binary(tmp_path, body: str) -> str:
     return str(path)
 
 
-@pytest.mark.parametrize("planner_factory, expected", [
-    (lambda tmp: FastDownwardPlanner(binary=str(tmp / "missing")), "cannot start"),
-    (lambda tmp: FastDownwardPlanner(binary=fake_binary(tmp, "kill -SEGV $$")), "exit -11"),
-    (lambda tmp: EnhspPlanner(java=str(tmp / "no-java")), "cannot start"),
-    (lambda tmp: EnhspPlanner(java=fake_binary(tmp, "echo 'Exception in thread main'; exit 1")), "Exception"),
-])
+@pytest.mark.parametrize(
+    "planner_factory, expected",
+    [
+        (lambda tmp: FastDownwardPlanner(binary=str(tmp / "missing")), "cannot start"),
+        (lambda tmp: FastDownwardPlanner(binary=fake_binary(tmp, "kill -SEGV $$")), "exit -11"),
+        (lambda tmp: EnhspPlanner(java=str(tmp / "no-java")), "cannot start"),
+        (
+            lambda tmp: EnhspPlanner(java=fake_binary(tmp, "echo 'Exception in thread main'; exit 1")),
+            "Exception",
+        ),
+    ],
+)
 def test_missing_or_crashing_planner_is_an_error_status(domain_text, tmp_path, planner_factory, expected):
     problem = write_problem(example_state(4, seed=1), "iqa_counting", object_type="Mug")
     result = planner_factory(tmp_path).solve(domain_text, problem, timeout=30)

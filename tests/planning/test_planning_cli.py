@@ -10,8 +10,9 @@ from hiprl.planning.examples import example_state
 
 
 def run_cli(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "hiprl.planning", *args], capture_output=True, text=True,
-                          timeout=120)
+    return subprocess.run(
+        [sys.executable, "-m", "hiprl.planning", *args], capture_output=True, text=True, timeout=120
+    )
 
 
 def test_prints_the_plan_status_and_cost(tmp_path):
@@ -36,8 +37,11 @@ def test_goal_already_true_is_solved_with_an_empty_plan(tmp_path):
 
 def test_unsolvable_exits_nonzero(tmp_path):
     problem = tmp_path / "problem.pddl"
-    problem.write_text(write_problem(example_state(4, seed=1, known_objects=0), "vsp", object_type="Mug",
-                                     receptacle_type="Sink"))
+    problem.write_text(
+        write_problem(
+            example_state(4, seed=1, known_objects=0), "vsp", object_type="Mug", receptacle_type="Sink"
+        )
+    )
     done = run_cli(str(DOMAIN_PATH), str(problem))
     assert done.returncode == 1
     assert "; status: unsolvable" in done.stdout

@@ -7,7 +7,13 @@ import re
 import pytest
 
 from hiprl.planning import (
-    GotoLocation, ObjectState, OpenObject, PlanningState, ReceptacleState, build_problem, write_problem,
+    GotoLocation,
+    ObjectState,
+    OpenObject,
+    PlanningState,
+    ReceptacleState,
+    build_problem,
+    write_problem,
 )
 from hiprl.planning.examples import example_state
 from hiprl.planning.sexpr import parse
@@ -18,11 +24,23 @@ OTHER_CABINET = "Cabinet|-00.68|+02.02|-02.46"
 
 def two_cabinets(**changes) -> PlanningState:
     fields = dict(
-        agent_location="start", locations=("start", "a", "b", "unused"),
-        distances={("start", "a"): 4, ("a", "b"): 2, ("start", "b"): 5, ("start", "unused"): 9,
-                   ("a", "unused"): 9, ("b", "unused"): 9},
-        receptacles=(ReceptacleState(CABINET, "Cabinet", "a"), ReceptacleState(OTHER_CABINET, "Cabinet", "b")),
-        objects=(ObjectState("Mug|1", "Mug", receptacle=None),), held="Mug|1")
+        agent_location="start",
+        locations=("start", "a", "b", "unused"),
+        distances={
+            ("start", "a"): 4,
+            ("a", "b"): 2,
+            ("start", "b"): 5,
+            ("start", "unused"): 9,
+            ("a", "unused"): 9,
+            ("b", "unused"): 9,
+        },
+        receptacles=(
+            ReceptacleState(CABINET, "Cabinet", "a"),
+            ReceptacleState(OTHER_CABINET, "Cabinet", "b"),
+        ),
+        objects=(ObjectState("Mug|1", "Mug", receptacle=None),),
+        held="Mug|1",
+    )
     fields.update(changes)
     return PlanningState(**fields)
 
@@ -52,11 +70,17 @@ def test_missing_distance_is_one_clear_error():
         write_problem(state, "iqa_existence", object_type="Mug")
 
 
-@pytest.mark.parametrize("change, message", [
-    (dict(agent_location="nowhere"), "agent location 'nowhere'"),
-    (dict(held=None), "object 'Mug|1' is in no receptacle but the agent does not hold it"),
-    (dict(receptacles=(ReceptacleState("X|1", "Cupboard", "a"),)), "class 'Cupboard' is not an IQUAD class"),
-])
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        (dict(agent_location="nowhere"), "agent location 'nowhere'"),
+        (dict(held=None), "object 'Mug|1' is in no receptacle but the agent does not hold it"),
+        (
+            dict(receptacles=(ReceptacleState("X|1", "Cupboard", "a"),)),
+            "class 'Cupboard' is not an IQUAD class",
+        ),
+    ],
+)
 def test_inconsistent_state_is_one_clear_error(change, message):
     with pytest.raises(ValueError, match=re.escape(message)):
         write_problem(two_cabinets(**change), "iqa_existence", object_type="Mug")

@@ -5,10 +5,10 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+from conftest import validate
+
 from hiprl.planning import FastDownwardPlanner, ObjectState, PlanStatus, build_problem
 from hiprl.planning.examples import example_state, execute
-
-from conftest import validate
 
 QUICK = dict(search_time=0.5)
 
@@ -42,8 +42,10 @@ def test_a_state_the_translation_cannot_express_is_translated_afresh(domain_text
     unchecked = replace(base, receptacles=tuple(replace(r, checked=False) for r in base.receptacles))
     cabinets = [r for r in base.receptacles if r.receptacle_class == "Cabinet"][:2]
     # Two receptacles open at once: outside what OpenObject's precondition lets the domain reach.
-    two_open = replace(base, receptacles=tuple(replace(r, opened=r in cabinets, checked=r in cabinets)
-                                               for r in base.receptacles))
+    two_open = replace(
+        base,
+        receptacles=tuple(replace(r, opened=r in cabinets, checked=r in cabinets) for r in base.receptacles),
+    )
     planner = FastDownwardPlanner(**QUICK)
     for index, state in enumerate([checked, unchecked, two_open, checked]):
         problem = build_problem(state, "iqa_counting", object_type="Mug")
@@ -57,8 +59,10 @@ def test_goal_already_true_then_not_is_not_served_from_a_trivial_translation(dom
     state = example_state(6, seed=7)
     done = replace(state, receptacles=tuple(replace(r, checked=True) for r in state.receptacles))
     planner = FastDownwardPlanner(**QUICK)
-    assert planner.solve(domain_text, build_problem(done, "iqa_counting", object_type="Mug").text).status \
+    assert (
+        planner.solve(domain_text, build_problem(done, "iqa_counting", object_type="Mug").text).status
         is PlanStatus.GOAL_ALREADY_TRUE
+    )
     result = planner.solve(domain_text, build_problem(state, "iqa_counting", object_type="Mug").text)
     assert result.status is PlanStatus.SOLVED and result.actions
     planner.close()

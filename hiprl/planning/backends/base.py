@@ -16,9 +16,9 @@ import signal
 import subprocess
 import time
 from abc import ABC, abstractmethod
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Callable, Sequence
 
 from hiprl.planning.pddl import normalise_domain, normalise_problem
 from hiprl.planning.result import PlanResult, PlanStatus
@@ -47,9 +47,16 @@ def start_process(command: Sequence[str], *, memory_limit_mb: int | None, **pope
     return subprocess.Popen(command, start_new_session=True, preexec_fn=limit_memory, **popen)
 
 
-def run_process(command: Sequence[str], *, timeout: float, memory_limit_mb: int | None = None,
-                cwd: str | None = None, stdin_path: str | None = None,
-                stop_after: float | None = None, done: Callable[[], bool] | None = None) -> ProcessOutcome:
+def run_process(
+    command: Sequence[str],
+    *,
+    timeout: float,
+    memory_limit_mb: int | None = None,
+    cwd: str | None = None,
+    stdin_path: str | None = None,
+    stop_after: float | None = None,
+    done: Callable[[], bool] | None = None,
+) -> ProcessOutcome:
     """Run `command`, killing its whole process group if it outlives `timeout` seconds.
 
     An anytime planner gets a budget: after `stop_after` seconds it is stopped
@@ -59,8 +66,14 @@ def run_process(command: Sequence[str], *, timeout: float, memory_limit_mb: int 
 
     stdin = open(stdin_path, "rb") if stdin_path else subprocess.DEVNULL
     try:
-        process = start_process(command, memory_limit_mb=memory_limit_mb, cwd=cwd, stdin=stdin,
-                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+        process = start_process(
+            command,
+            memory_limit_mb=memory_limit_mb,
+            cwd=cwd,
+            stdin=stdin,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+        )
     except OSError as error:
         return ProcessOutcome(None, "", start_error=f"cannot start {command[0]}: {error.strerror}")
     finally:
@@ -139,7 +152,9 @@ class Planner(ABC):
         except PddlError as error:
             result = PlanResult(PlanStatus.ERROR, message=str(error))
         except Exception as error:  # a planner failure is an outcome for the caller, never a crash
-            result = PlanResult(PlanStatus.ERROR, message=f"{self.name} failed: {type(error).__name__}: {error}")
+            result = PlanResult(
+                PlanStatus.ERROR, message=f"{self.name} failed: {type(error).__name__}: {error}"
+            )
         if result.status is PlanStatus.SOLVED and not result.actions:
             result = replace(result, status=PlanStatus.GOAL_ALREADY_TRUE)
         return replace(result, seconds=time.perf_counter() - started, planner=self.name)

@@ -26,8 +26,14 @@ def enhsp_jar() -> Path:
 class EnhspPlanner(Planner):
     name = "enhsp"
 
-    def __init__(self, options: str = DEFAULT_OPTIONS, timeout: float = 30.0, memory_limit_mb: int | None = 4096,
-                 java: str = "java", jar: str | None = None):
+    def __init__(
+        self,
+        options: str = DEFAULT_OPTIONS,
+        timeout: float = 30.0,
+        memory_limit_mb: int | None = 4096,
+        java: str = "java",
+        jar: str | None = None,
+    ):
         super().__init__(timeout=timeout, memory_limit_mb=memory_limit_mb)
         self.options = options
         self.java = shutil.which(java) or java
@@ -40,9 +46,23 @@ class EnhspPlanner(Planner):
             (work_dir / "problem.pddl").write_text(problem)
             heap = [f"-Xmx{self.memory_limit_mb}m"] if self.memory_limit_mb else []
             outcome = run_process(
-                [self.java, *heap, "-jar", str(self.jar), "-o", "domain.pddl", "-f", "problem.pddl",
-                 "-sp", "plan.txt", "-npm", *self.options.split()],
-                timeout=timeout, cwd=work)
+                [
+                    self.java,
+                    *heap,
+                    "-jar",
+                    str(self.jar),
+                    "-o",
+                    "domain.pddl",
+                    "-f",
+                    "problem.pddl",
+                    "-sp",
+                    "plan.txt",
+                    "-npm",
+                    *self.options.split(),
+                ],
+                timeout=timeout,
+                cwd=work,
+            )
             if outcome.start_error:
                 return PlanResult(PlanStatus.ERROR, message=f"enhsp: {outcome.start_error}")
             if outcome.timed_out:
@@ -52,14 +72,17 @@ class EnhspPlanner(Planner):
                 actions = tuple(_actions(plan_file.read_text()))
                 return PlanResult(PlanStatus.SOLVED, actions=actions, cost=_cost(outcome.output))
             if _UNREADABLE.search(outcome.output):
-                return PlanResult(PlanStatus.ERROR, message=f"enhsp could not read the task: "
-                                                            f"{_error_line(outcome.output)}")
+                return PlanResult(
+                    PlanStatus.ERROR, message=f"enhsp could not read the task: {_error_line(outcome.output)}"
+                )
             if re.search(r"unsolvable", outcome.output, re.IGNORECASE):
                 return PlanResult(PlanStatus.UNSOLVABLE, message="enhsp: the goal cannot be reached")
             if "OutOfMemoryError" in outcome.output:
                 return PlanResult(PlanStatus.ERROR, message="enhsp: out of memory")
-            return PlanResult(PlanStatus.ERROR, message=f"enhsp failed (exit {outcome.returncode}): "
-                                                        f"{_error_line(outcome.output)}")
+            return PlanResult(
+                PlanStatus.ERROR,
+                message=f"enhsp failed (exit {outcome.returncode}): {_error_line(outcome.output)}",
+            )
 
 
 _UNREADABLE = re.compile(r"Grammar is violated|no viable alternative|mismatched input|Exception")
@@ -73,7 +96,9 @@ def _actions(plan_text: str):
 
 
 def _cost(output: str) -> float | None:
-    match = re.search(r"Metric \(Search\):\s*([0-9.]+)", output) or re.search(r"Plan-Length:\s*([0-9.]+)", output)
+    match = re.search(r"Metric \(Search\):\s*([0-9.]+)", output) or re.search(
+        r"Plan-Length:\s*([0-9.]+)", output
+    )
     return float(match.group(1)) if match else None
 
 

@@ -31,20 +31,29 @@ from functools import lru_cache
 from pathlib import Path
 
 from hiprl.planning.backends.base import (
-    Planner, ProcessOutcome, kill_group, last_line, package_dir, run_process, start_process,
+    Planner,
+    ProcessOutcome,
+    kill_group,
+    last_line,
+    package_dir,
+    run_process,
+    start_process,
 )
 from hiprl.planning.backends.sas_reuse import SasTask, fluent_predicates, split_problem
 from hiprl.planning.result import PlanResult, PlanStatus
 
-#: Anytime: a first plan from lazy greedy FF (quick even at 80 receptacles), then eager greedy and
-#: weighted A* with falling weights guided by FF and landmark-sum heuristics with preferred operators (benchmarks/planning/README.md: on the
-#: paper's domain this finds routes far cheaper than lazy greedy FF within the same budget).
-DEFAULT_SEARCH = ("let(hlm,landmark_sum(lm_rhw()),let(hff,ff(),iterated(["
-                  "lazy_greedy([hff],preferred=[hff]),"
-                  "eager_greedy([hff,hlm],preferred=[hff,hlm]),"
-                  "eager_wastar([hff,hlm],preferred=[hff,hlm],w=3),"
-                  "eager_wastar([hff,hlm],preferred=[hff,hlm],w=2),"
-                  "eager_wastar([hff,hlm],preferred=[hff,hlm],w=1)],repeat_last=true)))")
+#: Anytime: a first plan from lazy greedy FF (quick even at 80 receptacles), then eager greedy
+#: and weighted A* with falling weights guided by FF and landmark-sum heuristics with preferred
+#: operators. On the paper's domain this finds routes far cheaper than lazy greedy FF within the
+#: same budget (benchmarks/planning/README.md).
+DEFAULT_SEARCH = (
+    "let(hlm,landmark_sum(lm_rhw()),let(hff,ff(),iterated(["
+    "lazy_greedy([hff],preferred=[hff]),"
+    "eager_greedy([hff,hlm],preferred=[hff,hlm]),"
+    "eager_wastar([hff,hlm],preferred=[hff,hlm],w=3),"
+    "eager_wastar([hff,hlm],preferred=[hff,hlm],w=2),"
+    "eager_wastar([hff,hlm],preferred=[hff,hlm],w=1)],repeat_last=true)))"
+)
 DEFAULT_SEARCH_TIME = 2.0
 #: The quick, far-from-cheapest search: one lazy greedy run with FF.
 GREEDY_SEARCH = "lazy_greedy([ff()], preferred=[ff()])"
@@ -75,9 +84,18 @@ def downward_binary() -> Path:
 class FastDownwardPlanner(Planner):
     name = "fast_downward"
 
-    def __init__(self, search: str = DEFAULT_SEARCH, timeout: float = 30.0, memory_limit_mb: int | None = 4096,
-                 search_time: float | None = DEFAULT_SEARCH_TIME, reuse_translation: bool = True, reuse_plan: bool = True,
-                 translator: str = "worker", translate_options: tuple[str, ...] = (), binary: str | None = None):
+    def __init__(
+        self,
+        search: str = DEFAULT_SEARCH,
+        timeout: float = 30.0,
+        memory_limit_mb: int | None = 4096,
+        search_time: float | None = DEFAULT_SEARCH_TIME,
+        reuse_translation: bool = True,
+        reuse_plan: bool = True,
+        translator: str = "worker",
+        translate_options: tuple[str, ...] = (),
+        binary: str | None = None,
+    ):
         super().__init__(timeout=timeout, memory_limit_mb=memory_limit_mb)
         if search_time is not None and search_time <= 0:
             raise ValueError(f"search_time must be positive, got {search_time}")
@@ -141,22 +159,39 @@ class FastDownwardPlanner(Planner):
                 translation.plan_cost = result.cost
             return result
 
-    def _translate(self, domain: str, problem: str, work_dir: Path,
-                   deadline: "_Deadline") -> tuple[PlanResult | None, frozenset[str]]:
+    def _translate(
+        self, domain: str, problem: str, work_dir: Path, deadline: _Deadline
+    ) -> tuple[PlanResult | None, frozenset[str]]:
         """Write work_dir/output.sas: (the failure it stands for or None, the facts it dropped as
         irrelevant to the goal)."""
         (work_dir / "domain.pddl").write_text(domain)
         (work_dir / "problem.pddl").write_text(problem)
         if self._worker:
             translated = self._worker.translate(
-                dict(domain=str(work_dir / "domain.pddl"), problem=str(work_dir / "problem.pddl"),
-                     sas=str(work_dir / "output.sas"), options=self._translate_options()),
-                timeout=deadline.left())
+                dict(
+                    domain=str(work_dir / "domain.pddl"),
+                    problem=str(work_dir / "problem.pddl"),
+                    sas=str(work_dir / "output.sas"),
+                    options=self._translate_options(),
+                ),
+                timeout=deadline.left(),
+            )
         else:
             translated = run_process(
-                [sys.executable, "-m", "fast_downward.translate", "domain.pddl", "problem.pddl",
-                 "--sas-file", "output.sas", *self._translate_options()],
-                timeout=deadline.left(), memory_limit_mb=self.memory_limit_mb, cwd=str(work_dir))
+                [
+                    sys.executable,
+                    "-m",
+                    "fast_downward.translate",
+                    "domain.pddl",
+                    "problem.pddl",
+                    "--sas-file",
+                    "output.sas",
+                    *self._translate_options(),
+                ],
+                timeout=deadline.left(),
+                memory_limit_mb=self.memory_limit_mb,
+                cwd=str(work_dir),
+            )
         return _failure("translator", translated, deadline.total), translated.irrelevant
 
     def _translate_options(self) -> list[str]:
@@ -173,33 +208,47 @@ class FastDownwardPlanner(Planner):
         if not (self.reuse_plan and plan and translation.plan_state is not None):
             return None
         if translation.plan_state == state:  # asked again before anything was done
-            return PlanResult(PlanStatus.SOLVED, actions=plan, cost=translation.plan_cost,
-                              message="the previous plan (same state)")
+            return PlanResult(
+                PlanStatus.SOLVED,
+                actions=plan,
+                cost=translation.plan_cost,
+                message="the previous plan (same state)",
+            )
         if task.after(translation.plan_state, plan[0]) != state:
             return None
         cost = translation.plan_cost - task.cost(plan[0])
         translation.plan, translation.plan_state, translation.plan_cost = plan[1:], state, cost
-        return PlanResult(PlanStatus.SOLVED, actions=plan[1:], cost=cost,
-                          message="rest of the previous plan (state as that plan predicted)")
+        return PlanResult(
+            PlanStatus.SOLVED,
+            actions=plan[1:],
+            cost=cost,
+            message="rest of the previous plan (state as that plan predicted)",
+        )
 
     def _remember(self, key: tuple[str, str], translation: _Translation) -> None:
         self._translations[key] = translation
         while len(self._translations) > _CACHED_TRANSLATIONS:
             self._translations.popitem(last=False)
 
-    def search_sas(self, work_dir: Path, deadline: "_Deadline") -> PlanResult:
+    def search_sas(self, work_dir: Path, deadline: _Deadline) -> PlanResult:
         """Run the search on work_dir/output.sas and read the plans it writes."""
-        searched = run_process([str(self.binary), "--search", self.search, "--internal-plan-file", "sas_plan"],
-                               timeout=deadline.left(), memory_limit_mb=self.memory_limit_mb,
-                               cwd=str(work_dir), stdin_path=str(work_dir / "output.sas"),
-                               stop_after=self.search_time, done=lambda: bool(_read_plans(work_dir)))
+        searched = run_process(
+            [str(self.binary), "--search", self.search, "--internal-plan-file", "sas_plan"],
+            timeout=deadline.left(),
+            memory_limit_mb=self.memory_limit_mb,
+            cwd=str(work_dir),
+            stdin_path=str(work_dir / "output.sas"),
+            stop_after=self.search_time,
+            done=lambda: bool(_read_plans(work_dir)),
+        )
         plans = _read_plans(work_dir)
         if plans:
             actions, cost = min(plans, key=lambda plan: plan[1])
             return PlanResult(PlanStatus.SOLVED, actions=actions, cost=cost)
         failure = _failure("search", searched, deadline.total)
-        return failure or PlanResult(PlanStatus.ERROR, message=f"search ended without a plan: "
-                                                                f"{last_line(searched.output)}")
+        return failure or PlanResult(
+            PlanStatus.ERROR, message=f"search ended without a plan: {last_line(searched.output)}"
+        )
 
 
 _WORKER_SCRIPT = Path(__file__).with_name("translator_worker.py")
@@ -220,8 +269,13 @@ class _TranslatorWorker:
     def _start(self) -> None:
         self._owner = os.getpid()
         try:
-            self._process = start_process([sys.executable, str(_WORKER_SCRIPT)], memory_limit_mb=self.memory_limit_mb,
-                                          stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+            self._process = start_process(
+                [sys.executable, str(_WORKER_SCRIPT)],
+                memory_limit_mb=self.memory_limit_mb,
+                stdin=subprocess.PIPE,
+                stdout=subprocess.PIPE,
+                stderr=subprocess.DEVNULL,
+            )
         except OSError:
             self._process = None
             return
@@ -233,7 +287,9 @@ class _TranslatorWorker:
         if self._process is None or self._process.poll() is not None:
             self._start()
         if self._process is None:
-            return ProcessOutcome(None, "", start_error=f"cannot start {sys.executable} {_WORKER_SCRIPT.name}")
+            return ProcessOutcome(
+                None, "", start_error=f"cannot start {sys.executable} {_WORKER_SCRIPT.name}"
+            )
         try:
             self._process.stdin.write((json.dumps(request) + "\n").encode())
             self._process.stdin.flush()
@@ -311,15 +367,20 @@ def _failure(stage: str, outcome: ProcessOutcome, timeout: float) -> PlanResult 
     if code in _UNSOLVABLE:
         return PlanResult(PlanStatus.UNSOLVABLE, message=f"fast_downward {stage}: the goal cannot be reached")
     if code == _SEARCH_INCOMPLETE:
-        return PlanResult(PlanStatus.UNSOLVABLE, message="fast_downward search: search space exhausted "
-                                                         "without a plan (incomplete search)")
+        return PlanResult(
+            PlanStatus.UNSOLVABLE,
+            message="fast_downward search: search space exhausted without a plan (incomplete search)",
+        )
     if code in _OUT_OF_MEMORY:
         return PlanResult(PlanStatus.ERROR, message=f"fast_downward {stage}: out of memory")
-    return PlanResult(PlanStatus.ERROR, message=f"fast_downward {stage} failed (exit {code}): "
-                                                f"{_error_line(outcome.output)}")
+    return PlanResult(
+        PlanStatus.ERROR, message=f"fast_downward {stage} failed (exit {code}): {_error_line(outcome.output)}"
+    )
 
 
-_NOT_A_MESSAGE = re.compile(r"^(Peak memory|Usage error occurred|Traceback|\[t=|Remaining time|Search stopped)")
+_NOT_A_MESSAGE = re.compile(
+    r"^(Peak memory|Usage error occurred|Traceback|\[t=|Remaining time|Search stopped)"
+)
 
 
 def _error_line(output: str) -> str:

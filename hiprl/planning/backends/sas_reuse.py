@@ -39,8 +39,22 @@ from dataclasses import dataclass
 from hiprl.planning.sexpr import SList, parse
 
 _FACT = re.compile(r"\(\s*=\s*\([^()]*\)\s*[^()\s]+\s*\)|\([^()]*\)")
-_NOT_PREDICATES = frozenset({"and", "not", "forall", "exists", "when", "or", "imply", "increase",
-                             "decrease", "assign", "scale-up", "scale-down"})
+_NOT_PREDICATES = frozenset(
+    {
+        "and",
+        "not",
+        "forall",
+        "exists",
+        "when",
+        "or",
+        "imply",
+        "increase",
+        "decrease",
+        "assign",
+        "scale-up",
+        "scale-down",
+    }
+)
 
 
 def fluent_predicates(domain_text: str) -> frozenset[str]:
@@ -52,9 +66,7 @@ def fluent_predicates(domain_text: str) -> frozenset[str]:
             head = expr.head()
             if head in ("increase", "decrease", "assign", "scale-up", "scale-down"):
                 return
-            if head == "forall":
-                walk(expr[2])
-            elif head == "when":
+            if head == "forall" or head == "when":
                 walk(expr[2])
             elif head in _NOT_PREDICATES:
                 for item in expr[1:]:
@@ -105,7 +117,7 @@ class SasTask:
         begin, end = lines.index("begin_state"), lines.index("end_state")
         self._head = "\n".join(lines[: begin + 1])
         self._tail = "\n".join(lines[end:])
-        self.init = [int(v) for v in lines[begin + 1:end]]
+        self.init = [int(v) for v in lines[begin + 1 : end]]
         goal_size = int(lines[lines.index("begin_goal", end) + 1])
         operator_count = int(lines[lines.index("end_goal", end) + 1])
         #: The translator simplified the task away (empty goal, or no operator left): that
@@ -118,7 +130,7 @@ class SasTask:
             if lines[index] == "begin_variable":
                 layer, size = int(lines[index + 2]), int(lines[index + 3])
                 self.derived.append(layer >= 0)
-                self.value_names.append(lines[index + 4:index + 4 + size])
+                self.value_names.append(lines[index + 4 : index + 4 + size])
                 index += 4 + size
             else:
                 index += 1
@@ -203,8 +215,8 @@ def _parse_operators(lines: list[str]) -> dict[str, SasOperator]:
         for _ in range(int(lines[index])):
             numbers = [int(n) for n in lines[index + 1].split()]
             count = numbers[0]
-            conditions = tuple(zip(numbers[1:1 + 2 * count:2], numbers[2:2 + 2 * count:2]))
-            var, _pre, post = numbers[1 + 2 * count:]
+            conditions = tuple(zip(numbers[1 : 1 + 2 * count : 2], numbers[2 : 2 + 2 * count : 2]))
+            var, _pre, post = numbers[1 + 2 * count :]
             effects.append((conditions, var, post))
             index += 1
         operators[name] = SasOperator(tuple(effects), int(lines[index + 1]))

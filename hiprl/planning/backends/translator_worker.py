@@ -5,7 +5,8 @@ that importing it costs only the translator's own modules), it pays Python's
 start-up and the translator's imports once instead of at every call. A
 request is {"domain": path, "problem": path, "sas": path, "options": [...]};
 the reply is {"code": exit code as the translator would have it, "output": its
-last lines, "irrelevant": the facts of the variables it dropped as irrelevant}. The parent kills it on a timeout and starts a new one when needed.
+last lines, "irrelevant": the facts of the variables it dropped as irrelevant}.
+The parent kills it on a timeout and starts a new one when needed.
 """
 
 from __future__ import annotations
@@ -21,7 +22,8 @@ _INPUT_ERROR, _OUT_OF_MEMORY, _CRITICAL_ERROR = 31, 20, 30
 
 
 def translate(request: dict) -> dict:
-    from fast_downward.translate import main as translator, options, pddl_parser, variable_order
+    from fast_downward.translate import main as translator
+    from fast_downward.translate import options, pddl_parser, variable_order
 
     output = io.StringIO()
     code = 0
@@ -39,8 +41,15 @@ def translate(request: dict) -> dict:
     translator.variable_order.find_and_apply_variable_order = recording_filter
     with contextlib.redirect_stdout(output), contextlib.redirect_stderr(output):
         try:
-            options.set_options([request["domain"], request["problem"], "--sas-file", request["sas"],
-                                 *request.get("options", [])])
+            options.set_options(
+                [
+                    request["domain"],
+                    request["problem"],
+                    "--sas-file",
+                    request["sas"],
+                    *request.get("options", []),
+                ]
+            )
             translator.main()
         except pddl_parser.ParseError as error:
             print(error)
