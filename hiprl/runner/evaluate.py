@@ -14,6 +14,7 @@ import multiprocessing
 import sys
 import time
 from collections import OrderedDict
+from collections.abc import Iterator
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import fields, replace
 from pathlib import Path
@@ -87,32 +88,44 @@ def _run_in_worker(episode: Any) -> dict[str, Any]:
     return _worker.run(episode)
 
 
-def run_episodes(cfg: DictConfig, episodes: list[Any]) -> list[dict[str, Any]]:
-    """Results of every episode, in episode order, with a progress bar."""
-    def progress_bar() -> tqdm:
-        return tqdm(total=len(episodes), desc="episodes", unit="ep", disable=not cfg.eval.progress, file=sys.stderr)
-
+def iter_results(cfg: DictConfig, episodes: list[Any]) -> Iterator[tuple[int, dict[str, Any]]]:
+    """(episode index, result) as episodes finish, in any order when there are several workers."""
     if cfg.eval.workers == 1:
         worker = EpisodeWorker(cfg)
-        progress = progress_bar()
-        results = []
-        for episode in episodes:
-            results.append(worker.run(episode))
-            progress.update()
-        progress.close()
-        return results
+        for index, episode in enumerate(episodes):
+            yield index, worker.run(episode)
+        return
     cfg_yaml = OmegaConf.to_yaml(cfg, resolve=True)
     context = multiprocessing.get_context("spawn")  # no forked MuJoCo/EGL state
-    results_by_index: dict[int, dict[str, Any]] = {}
-    progress = progress_bar()
     with ProcessPoolExecutor(cfg.eval.workers, mp_context=context, initializer=_init_worker,
                              initargs=(cfg_yaml,)) as pool:
         futures = {pool.submit(_run_in_worker, episode): i for i, episode in enumerate(episodes)}
         for future in as_completed(futures):
-            results_by_index[futures[future]] = future.result()
+            yield futures[future], future.result()
+
+
+def run_episodes(cfg: DictConfig, episodes: list[Any], partial: Path | None = None) -> list[dict[str, Any]]:
+    """Results of every episode, in episode order, with a progress bar. With `partial`, each
+    result is also appended there as it arrives, so a long run shows (and keeps) its progress."""
+    results: dict[int, dict[str, Any]] = {}
+    stream = open(partial, "w") if partial is not None else None
+    try:
+        progress = None
+        for index, result in iter_results(cfg, episodes):
+            if progress is None:  # after the first episode: components built, checkpoints loaded
+                progress = tqdm(total=len(episodes), desc="episodes", unit="ep", disable=not cfg.eval.progress,
+                                file=sys.stderr)
+            results[index] = result
+            if stream is not None:
+                stream.write(json.dumps({"index": index, **result}) + "\n")
+                stream.flush()
             progress.update()
-    progress.close()
-    return [results_by_index[i] for i in range(len(episodes))]
+        if progress is not None:
+            progress.close()
+    finally:
+        if stream is not None:
+            stream.close()
+    return [results[i] for i in range(len(episodes))]
 
 
 def _number(value: float | None, spec: str) -> str:
@@ -148,7 +161,8 @@ def evaluate(cfg: DictConfig) -> dict[str, Any]:
     task = build(cfg.task)
     episodes = task.episodes(cfg.split, count=cfg.eval.episodes, seed=cfg.seed)
     started = time.perf_counter()
-    results = run_episodes(cfg, list(episodes))
+    partial = out_dir / "episodes.partial.jsonl"
+    results = run_episodes(cfg, list(episodes), partial)
     seconds = time.perf_counter() - started
     record_keys = {f.name for f in fields(EpisodeRecord)}
     records = [EpisodeRecord(text=result[task.text_field], **{k: v for k, v in result.items() if k in record_keys})
@@ -157,6 +171,7 @@ def evaluate(cfg: DictConfig) -> dict[str, Any]:
     with open(out_dir / "episodes.jsonl", "w") as stream:
         for result in results:
             stream.write(json.dumps(result) + "\n")
+    partial.unlink()
     metrics = {
         "task": choices.get("task"),
         "controller": choices.get("controller"),
