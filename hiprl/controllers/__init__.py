@@ -1,7 +1,14 @@
 """Direct controllers (Navigator, Explorer, Scanner, Planner, Answerer) and the agents built from them."""
 
 from hiprl.controllers.acting import Actor, BudgetExhausted, ControllerResult
-from hiprl.controllers.agents import EpisodeOutcome, OracleAgent, PlannerOnlyAgent, RandomAgent, goal_of
+from hiprl.controllers.agents import (
+    EpisodeControllers,
+    EpisodeOutcome,
+    OracleAgent,
+    PlannerOnlyAgent,
+    RandomAgent,
+    goal_of,
+)
 from hiprl.controllers.answerer import answer
 from hiprl.controllers.explorer import Explorer
 from hiprl.controllers.navigator import NavigationConfig, NavigationResult, Navigator
@@ -16,6 +23,7 @@ __all__ = [
     "Actor",
     "BudgetExhausted",
     "ControllerResult",
+    "EpisodeControllers",
     "EpisodeOutcome",
     "Explorer",
     "NavigationConfig",

@@ -63,7 +63,7 @@ def _planner(planner: Planner | str) -> Planner:
     return get_planner(planner) if isinstance(planner, str) else planner
 
 
-class _Episode:
+class EpisodeControllers:
     """The controllers of one episode, wired to one knowledge state."""
 
     def __init__(self, sim: Any, episode: Any, detector: Detector, navigation: NavigationConfig,
@@ -125,8 +125,8 @@ class _PlanningAgent:
         self.planner = _planner(self.planner)
         self._domain_text = load_domain(DOMAIN_PATH)
 
-    def _episode(self, sim, episode, detector, navigation, receptacles_known) -> _Episode:
-        return _Episode(sim, episode, detector, navigation, self.planner, self._domain_text, self.max_steps,
+    def _episode(self, sim, episode, detector, navigation, receptacles_known) -> EpisodeControllers:
+        return EpisodeControllers(sim, episode, detector, navigation, self.planner, self._domain_text, self.max_steps,
                         self.planner_timeout, self.merge_iou, self.replan_every_step, receptacles_known,
                         self.prune_problem)
 

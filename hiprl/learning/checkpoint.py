@@ -47,20 +47,29 @@ def resolve_checkpoint_path(path: str | Path) -> Path:
     return path / CHECKPOINT_NAME if path.is_dir() else path
 
 
+def read_checkpoint(path: Path, expected_format: str, how: str, what: str = "checkpoint",
+                    weights_only: bool = False) -> dict[str, Any]:
+    """A torch checkpoint's contents, checked to be of `expected_format`. CheckpointError
+    (one line ending in `how`, the command that makes one) when it is missing, unreadable
+    or of another format."""
+    if not path.is_file():
+        raise CheckpointError(f"no {what} at {path}: {how}")
+    try:
+        contents = torch.load(path, map_location="cpu", weights_only=weights_only)
+    except (OSError, RuntimeError, EOFError, pickle.UnpicklingError) as error:
+        raise CheckpointError(f"cannot read {what} {path} ({type(error).__name__}): {how}") from None
+    if not isinstance(contents, dict) or contents.get("format") != expected_format:
+        found = contents.get("format") if isinstance(contents, dict) else type(contents).__name__
+        raise CheckpointError(f"{path} is not a {expected_format} checkpoint (found {found!r}): {how}")
+    return contents
+
+
 def load_checkpoint(path: str | Path, task: str | None = None, kind: str | None = None) -> dict[str, Any]:
     """The checkpoint's contents; CheckpointError (one line, with the command that trains
     one) when it is missing, unreadable, or for another task or controller."""
     path = resolve_checkpoint_path(path)
     how = f"train one with `{train_command(task or 'TASK', kind or 'hiprl')}`"
-    if not path.is_file():
-        raise CheckpointError(f"no checkpoint at {path}: {how}")
-    try:
-        contents = torch.load(path, map_location="cpu", weights_only=False)
-    except (OSError, RuntimeError, EOFError, pickle.UnpicklingError) as error:
-        raise CheckpointError(f"cannot read checkpoint {path} ({type(error).__name__}): {how}") from None
-    if not isinstance(contents, dict) or contents.get("format") != FORMAT:
-        found = contents.get("format") if isinstance(contents, dict) else type(contents).__name__
-        raise CheckpointError(f"{path} is not a {FORMAT} checkpoint (found {found!r}): {how}")
+    contents = read_checkpoint(path, FORMAT, how)
     for key, expected in (("task", task), ("kind", kind)):
         if expected is not None and contents[key] != expected:
             raise CheckpointError(

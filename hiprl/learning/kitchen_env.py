@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 from PIL import Image
 
-from hiprl.controllers.agents import _Episode
+from hiprl.controllers.agents import EpisodeControllers
 from hiprl.controllers.answerer import answer as rule_based_answer
 from hiprl.controllers.navigator import NavigationConfig
 from hiprl.errors import ConfigError
@@ -75,14 +75,14 @@ class KitchenEpisodeEnv:
         self.simulator_for, self.detector, self.navigation, self.planner = simulator_for, detector, navigation, planner
         self.config = config
         self.domain_text = load_domain(DOMAIN_PATH)
-        self.run: _Episode | None = None
+        self.run: EpisodeControllers | None = None
 
     def start(self, episode: Any) -> None:
         """A fresh episode: simulator reset to its seed, empty knowledge, the first view detected."""
         self.episode = episode
         self.sim = self.simulator_for(episode.scene)
         c = self.config
-        self.run = _Episode(self.sim, episode, detector=self.detector, navigation=self.navigation,
+        self.run = EpisodeControllers(self.sim, episode, detector=self.detector, navigation=self.navigation,
                             planner=self.planner, domain_text=self.domain_text, max_steps=c.max_steps,
                             planner_timeout=c.planner_timeout, merge_iou=c.merge_iou,
                             replan_every_step=c.replan_every_step, receptacles_known=False)

@@ -15,14 +15,13 @@ Train and ship the checkpoint with
 from __future__ import annotations
 
 import argparse
-import pickle
 from collections.abc import Sequence
 from pathlib import Path
 
 import torch
 from torch import nn
 
-from hiprl.learning.checkpoint import CheckpointError
+from hiprl.learning.checkpoint import CheckpointError, read_checkpoint
 from hiprl.learning.vocabulary import Vocabulary, default_vocabulary
 from hiprl.tasks.iqa import Answer, IQAEpisode, iqa_episodes, parse_question
 from hiprl.tasks.templates import QUESTION_TYPES
@@ -86,15 +85,7 @@ class LanguageOnlyModel(nn.Module):
         """The model saved at `path`; CheckpointError (one line) if missing or not such a checkpoint."""
         path = Path(path)
         how = f"train one with `python -m hiprl.learning.language_only --out {path}`"
-        if not path.is_file():
-            raise CheckpointError(f"no Language Only checkpoint at {path}: {how}")
-        try:
-            saved = torch.load(path, map_location="cpu", weights_only=True)
-        except (OSError, RuntimeError, EOFError, pickle.UnpicklingError) as error:
-            raise CheckpointError(f"cannot read Language Only checkpoint {path} ({type(error).__name__}): {how}") from None
-        if not isinstance(saved, dict) or saved.get("format") != FORMAT:
-            found = saved.get("format") if isinstance(saved, dict) else type(saved).__name__
-            raise CheckpointError(f"{path} is not a {FORMAT} checkpoint (found {found!r}): {how}")
+        saved = read_checkpoint(path, FORMAT, how, what="Language Only checkpoint", weights_only=True)
         model = cls(Vocabulary(tuple(saved["words"])), saved["embedding_dim"])
         try:
             model.load_state_dict(saved["state"])

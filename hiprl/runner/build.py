@@ -8,6 +8,7 @@ from hydra.errors import InstantiationException
 from hydra.utils import instantiate
 
 from hiprl.errors import ConfigError, HiprlError
+from hiprl.runner.validate import import_target, parameters_of
 
 
 def build(node: Any, **runtime_kwargs: Any) -> Any:
@@ -35,12 +36,14 @@ def build_agent(node: Any, cfg: Any) -> Any:
     """A controller, given the configured components its signature asks for.
 
     A key the controller's own node sets (the oracle fixes its perception and
-    navigation to ground truth, say) wins over the run's choice.
+    navigation to ground truth, say) wins over the run's choice. A controller
+    with a `task` parameter is given the task's name.
     """
-    from hiprl.runner.validate import import_target, parameters_of  # noqa: PLC0415 (validate imports build)
-
     accepted = parameters_of(import_target(str(node._target_), "controller"))
     injected = {name: build(cfg[name]) for name in INJECTED_COMPONENTS if name in accepted and name not in node}
+    if "task" in accepted and "task" not in node:
+        # Learned controllers load (and check) their task's checkpoint when built, before any episode.
+        injected["task"] = build(cfg.task).name
     # Built objects go to the partial, not through instantiate: Hydra would turn
     # dataclass instances back into configs.
     factory = build(node, _partial_=True)

@@ -104,27 +104,22 @@ def iter_results(cfg: DictConfig, episodes: list[Any]) -> Iterator[tuple[int, di
             yield futures[future], future.result()
 
 
-def run_episodes(cfg: DictConfig, episodes: list[Any], partial: Path | None = None) -> list[dict[str, Any]]:
-    """Results of every episode, in episode order, with a progress bar. With `partial`, each
-    result is also appended there as it arrives, so a long run shows (and keeps) its progress."""
+def run_episodes(cfg: DictConfig, episodes: list[Any], partial: Path) -> list[dict[str, Any]]:
+    """Results of every episode, in episode order, with a progress bar. Each result is also
+    appended to `partial` as it arrives, so a long run shows (and keeps) its progress."""
     results: dict[int, dict[str, Any]] = {}
-    stream = open(partial, "w") if partial is not None else None
-    try:
-        progress = None
+    progress = None
+    with open(partial, "w") as stream:
         for index, result in iter_results(cfg, episodes):
             if progress is None:  # after the first episode: components built, checkpoints loaded
                 progress = tqdm(total=len(episodes), desc="episodes", unit="ep", disable=not cfg.eval.progress,
                                 file=sys.stderr)
             results[index] = result
-            if stream is not None:
-                stream.write(json.dumps({"index": index, **result}) + "\n")
-                stream.flush()
+            stream.write(json.dumps({"index": index, **result}) + "\n")
+            stream.flush()
             progress.update()
-        if progress is not None:
-            progress.close()
-    finally:
-        if stream is not None:
-            stream.close()
+    if progress is not None:
+        progress.close()
     return [results[i] for i in range(len(episodes))]
 
 
@@ -169,8 +164,7 @@ def evaluate(cfg: DictConfig) -> dict[str, Any]:
                for result in results]
     baseline_accuracy = sum(result["baseline_success"] for result in results) / len(results)
     with open(out_dir / "episodes.jsonl", "w") as stream:
-        for result in results:
-            stream.write(json.dumps(result) + "\n")
+        stream.writelines(json.dumps(result) + "\n" for result in results)
     partial.unlink()
     metrics = {
         "task": choices.get("task"),

@@ -3,7 +3,7 @@
 import pytest
 from fake_kitchen import FakeKitchen
 
-from hiprl.controllers.agents import _Episode
+from hiprl.controllers.agents import EpisodeControllers
 from hiprl.controllers.navigator import NavigationConfig
 from hiprl.knowledge import Goal
 from hiprl.ontology import can_contain
@@ -18,7 +18,7 @@ class Episode:
 @pytest.fixture(scope="module")
 def run():
     sim = FakeKitchen("FloorPlan1")
-    run = _Episode(sim, Episode(), GroundTruthDetector(), NavigationConfig(mode="gt"), FastDownwardPlanner(),
+    run = EpisodeControllers(sim, Episode(), GroundTruthDetector(), NavigationConfig(mode="gt"), FastDownwardPlanner(),
                    load_domain(DOMAIN_PATH), max_steps=100, planner_timeout=5.0, merge_iou=0.3,
                    replan_every_step=False, receptacles_known=True)
     run.observer.look()
