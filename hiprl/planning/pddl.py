@@ -39,7 +39,8 @@ _DOMAIN_BODIES = (":action", ":derived")
 _PROBLEM_SECTIONS = (":domain", ":requirements", ":objects", ":init", ":goal", ":metric")
 _ACTION_KEYS = (":parameters", ":precondition", ":effect")
 
-_STANDARD_REQUIREMENTS = (
+#: What :adl already promises.
+_ADL_PARTS = (
     ":strips",
     ":typing",
     ":negative-preconditions",
@@ -49,27 +50,11 @@ _STANDARD_REQUIREMENTS = (
     ":universal-preconditions",
     ":quantified-preconditions",
     ":conditional-effects",
-    ":adl",
-    ":derived-predicates",
-    ":action-costs",
-    ":negation",
 )
+_ADL_COVERS = frozenset(_ADL_PARTS)
+_STANDARD_REQUIREMENTS = (*_ADL_PARTS, ":adl", ":derived-predicates", ":action-costs", ":negation")
 #: Metric-FF domains declare these for their cost function alone.
 _NUMERIC_REQUIREMENTS = frozenset({":fluents", ":numeric-fluents"})
-#: What :adl already promises.
-_ADL_COVERS = frozenset(
-    {
-        ":strips",
-        ":typing",
-        ":negative-preconditions",
-        ":disjunctive-preconditions",
-        ":equality",
-        ":existential-preconditions",
-        ":universal-preconditions",
-        ":quantified-preconditions",
-        ":conditional-effects",
-    }
-)
 _CONDITION_REQUIREMENTS = {
     "not": ":negative-preconditions",
     "or": ":disjunctive-preconditions",
