@@ -2,7 +2,6 @@
 a real room's layout as boxes, ray-cast masks and depth, AI2-THOR's rules."""
 
 import itertools
-from dataclasses import dataclass
 
 import pytest
 from fake_kitchen import FakeKitchen
@@ -10,6 +9,8 @@ from fake_kitchen import FakeKitchen
 from hiprl.controllers import NavigationConfig, OracleAgent, PlannerOnlyAgent
 from hiprl.planning import FastDownwardPlanner
 from hiprl.sim.layout import load_layout
+from hiprl.tasks.iqa import IQAEpisode
+from hiprl.tasks.vsp import VSPEpisode
 
 SCENE = "FloorPlan1"
 # Greedy search, run to its first plan: the default planner's anytime budget buys shorter plans
@@ -17,24 +18,6 @@ SCENE = "FloorPlan1"
 FAST = FastDownwardPlanner(search="lazy_greedy([ff()], preferred=[ff()])", search_time=None)
 
 
-@dataclass(frozen=True)
-class Question:
-    scene: str
-    seed: int
-    question: str
-    type: str
-    object: str
-    container: str | None
-    answer: object
-
-
-@dataclass(frozen=True)
-class Task:
-    scene: str
-    seed: int
-    task: str
-    object: str
-    target: str
 
 
 def receptacle(iquad_type: str, index: int = 0):
@@ -54,7 +37,7 @@ def kitchen(**contents) -> FakeKitchen:
 @pytest.fixture(scope="module")
 def mug_in_cabinet():
     sim = kitchen(Mug_1=CABINET.object_id)
-    question = Question(SCENE, 0, "Is there a mug in the room?", "existence", "Mug", None, True)
+    question = IQAEpisode(SCENE, 0, "Is there a mug in the room?", "existence", "Mug", None, True)
     return sim, question, {name: agent.run_episode(sim, None, question) for name, agent in AGENTS.items()}
 
 
@@ -79,7 +62,7 @@ def test_planner_only_gives_up_on_what_it_has_not_seen_and_the_oracle_does_not()
     # The paper's myopia: a plan can only use what is known, and Planner Only knows only what it saw.
     fridge = receptacle("Fridge")
     sim = kitchen(Apple_1=fridge.object_id)  # out of sight until the fridge is opened
-    task = Task(SCENE, 0, "Put an apple in the sink.", "Apple", "Sink")
+    task = VSPEpisode(SCENE, 0, "Put an apple in the sink.", "Apple", "Sink")
     planner_only = AGENTS["planner_only_gt"].run_episode(sim, None, task)
     assert planner_only.status == "impossible"
     # It turned through the scan's stops looking for a plan: 12 turns, at the start's horizon
@@ -96,7 +79,7 @@ def test_planner_only_gives_up_on_what_it_has_not_seen_and_the_oracle_does_not()
 
 def test_no_is_answered_after_every_capable_receptacle_was_checked():
     sim = kitchen(Apple_1=COUNTER.object_id)
-    question = Question(SCENE, 0, "Is there a mug in the room?", "existence", "Mug", None, False)
+    question = IQAEpisode(SCENE, 0, "Is there a mug in the room?", "existence", "Mug", None, False)
     outcome = OracleAgent(planner=FAST).run_episode(sim, None, question)
     assert outcome.answer is False and outcome.status == "goal_reached"
     from hiprl.ontology import can_contain
@@ -109,14 +92,14 @@ def test_no_is_answered_after_every_capable_receptacle_was_checked():
 def test_counting_gets_the_count():
     others = [receptacle("Cabinet", 1), receptacle("TableTop", 1)]
     sim = kitchen(Bowl_1=CABINET.object_id, Bowl_2=others[0].object_id, Bowl_3=others[1].object_id)
-    question = Question(SCENE, 0, "How many bowls are in the room?", "counting", "Bowl", None, 3)
+    question = IQAEpisode(SCENE, 0, "How many bowls are in the room?", "counting", "Bowl", None, 3)
     assert OracleAgent(planner=FAST).run_episode(sim, None, question).answer == 3
 
 
 def test_vsp_ends_with_the_object_in_the_target_and_everything_closed():
     sim = kitchen(Bowl_1=receptacle("Cabinet", 2).object_id)
     fridge = receptacle("Fridge")
-    task = Task(SCENE, 0, "Put a bowl in the fridge.", "Bowl", "Fridge")
+    task = VSPEpisode(SCENE, 0, "Put a bowl in the fridge.", "Bowl", "Fridge")
     outcome = OracleAgent(planner=FAST).run_episode(sim, None, task)
     assert outcome.status == "goal_reached", outcome.trace
     assert sim.where["Bowl|1"] == fridge.object_id and sim.held is None
@@ -125,7 +108,7 @@ def test_vsp_ends_with_the_object_in_the_target_and_everything_closed():
 
 def test_a_planner_timeout_is_an_outcome_not_a_crash():
     sim = kitchen(Mug_1=CABINET.object_id)
-    question = Question(SCENE, 0, "Is there a mug in the room?", "existence", "Mug", None, True)
+    question = IQAEpisode(SCENE, 0, "Is there a mug in the room?", "existence", "Mug", None, True)
     outcome = OracleAgent(planner=FAST, planner_timeout=1e-3).run_episode(sim, None, question)
     assert outcome.status == "planner_failed"
     assert "timeout" in outcome.trace[-1]["message"]
@@ -134,14 +117,14 @@ def test_a_planner_timeout_is_an_outcome_not_a_crash():
 
 def test_the_step_budget_ends_an_episode():
     sim = kitchen()
-    question = Question(SCENE, 0, "Is there a mug in the room?", "existence", "Mug", None, False)
+    question = IQAEpisode(SCENE, 0, "Is there a mug in the room?", "existence", "Mug", None, False)
     outcome = OracleAgent(planner=FAST, max_steps=15).run_episode(sim, None, question)
     assert outcome.status == "budget_exhausted" and outcome.length == 15 == sim.steps
 
 
 def test_the_step_budget_ends_planner_only_while_it_turns():
     sim = kitchen(Apple_1=receptacle("Fridge").object_id)
-    task = Task(SCENE, 0, "Put an apple in the sink.", "Apple", "Sink")
+    task = VSPEpisode(SCENE, 0, "Put an apple in the sink.", "Apple", "Sink")
     outcome = PlannerOnlyAgent(planner=FAST, max_steps=3,
                                navigation=NavigationConfig(mode="gt")).run_episode(sim, None, task)
     assert outcome.status == "budget_exhausted" and outcome.length == 3 == sim.steps

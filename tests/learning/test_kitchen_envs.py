@@ -22,20 +22,11 @@ from hiprl.learning.network import ANSWERS
 from hiprl.perception import GroundTruthDetector
 from hiprl.planning import get_planner
 from hiprl.sim.layout import load_layout
+from hiprl.tasks.iqa import IQAEpisode
 
 SCENE = "FloorPlan1"
 YES, NO = ANSWERS.index("yes"), ANSWERS.index("no")
 
-
-@dataclass(frozen=True)
-class Question:
-    scene: str
-    seed: int
-    question: str
-    type: str
-    object: str
-    container: str | None
-    answer: object
 
 
 class PaintedKitchen(FakeKitchen):
@@ -63,8 +54,8 @@ def _environment(contents: dict[str, str], **changes) -> tuple[HierarchicalEnv, 
     return env, sim
 
 
-MUG_IN_ROOM = Question(SCENE, 0, "Is there a mug in the room?", "existence", "Mug", None, True)
-NO_MUG_IN_ROOM = Question(SCENE, 0, "Is there a mug in the room?", "existence", "Mug", None, False)
+MUG_IN_ROOM = IQAEpisode(SCENE, 0, "Is there a mug in the room?", "existence", "Mug", None, True)
+NO_MUG_IN_ROOM = IQAEpisode(SCENE, 0, "Is there a mug in the room?", "existence", "Mug", None, False)
 
 
 def test_observation_has_the_map_channels_text_image_and_features():
@@ -141,7 +132,7 @@ class MugOnCounterFactory:
                               HierarchicalConfig(controllers=self.controllers, max_hierarchical_steps=3, episode=episode))
         reset = env.reset
 
-        def reset_with_room(question: Question):
+        def reset_with_room(question: IQAEpisode):
             holder["sim"] = PaintedKitchen(SCENE, contents={"Mug|1": COUNTER.object_id} if question.answer else {},
                                            start=COUNTER.opening_pose)
             return reset(question)
@@ -151,7 +142,7 @@ class MugOnCounterFactory:
 
     def episode(self, worker: int, index: int) -> Question:
         mug = bool(np.random.default_rng([worker, index]).integers(2))
-        return Question(SCENE, 0, "Is there a mug in the room?", "existence", "Mug", None, mug)
+        return IQAEpisode(SCENE, 0, "Is there a mug in the room?", "existence", "Mug", None, mug)
 
 
 def _mean_return(env, choose, episodes) -> float:
