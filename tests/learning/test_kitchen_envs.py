@@ -140,7 +140,7 @@ class MugOnCounterFactory:
         env.reset = reset_with_room
         return env
 
-    def episode(self, worker: int, index: int) -> Question:
+    def episode(self, worker: int, index: int) -> IQAEpisode:
         mug = bool(np.random.default_rng([worker, index]).integers(2))
         return IQAEpisode(SCENE, 0, "Is there a mug in the room?", "existence", "Mug", None, mug)
 
