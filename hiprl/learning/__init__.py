@@ -3,7 +3,7 @@ checkpoints and the evaluation policy (and the Language Only model)."""
 
 from hiprl.learning.a3c import A3CConfig, TrainingResult, train
 from hiprl.learning.checkpoint import CheckpointError, load_checkpoint
-from hiprl.learning.environment import EpisodeOutcome, LearningEnv, MetaObservation, RewardConfig
+from hiprl.learning.environment import EpisodeJudgement, LearningEnv, MetaObservation, RewardConfig
 from hiprl.learning.network import ANSWERS, MetaControllerNetwork, NetworkConfig
 from hiprl.learning.policy import Decision, Policy, load_policy, run_episode
 from hiprl.learning.vocabulary import Vocabulary, default_vocabulary
@@ -13,7 +13,7 @@ __all__ = [
     "A3CConfig",
     "CheckpointError",
     "Decision",
-    "EpisodeOutcome",
+    "EpisodeJudgement",
     "LearningEnv",
     "MetaControllerNetwork",
     "MetaObservation",

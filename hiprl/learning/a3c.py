@@ -40,7 +40,7 @@ from tqdm import tqdm
 from hiprl.errors import ConfigError
 from hiprl.learning.checkpoint import CHECKPOINT_NAME, CheckpointError, load_checkpoint, save_checkpoint
 from hiprl.learning.curves import CurveWriter, ExperimentLogger
-from hiprl.learning.environment import EnvironmentFactory, EpisodeOutcome
+from hiprl.learning.environment import EnvironmentFactory, EpisodeJudgement
 from hiprl.learning.network import MetaControllerNetwork, NetworkConfig, answer_loss, observation_inputs
 from hiprl.learning.vocabulary import Vocabulary
 
@@ -263,7 +263,7 @@ def _run_worker(worker: int, shared: _Shared, network_config: NetworkConfig, voc
             hidden = hidden.detach()
 
 
-def _episode_stats(outcome: EpisodeOutcome, episode_return: float) -> dict[str, float]:
+def _episode_stats(outcome: EpisodeJudgement, episode_return: float) -> dict[str, float]:
     return {"return": episode_return, "success": float(outcome.success),
             "episode_length": float(outcome.primitive_steps), "episode_learner_steps": float(outcome.learner_steps)}
 

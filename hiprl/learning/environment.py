@@ -37,8 +37,10 @@ class RewardConfig:
 
 
 @dataclass
-class EpisodeOutcome:
-    """Reported in `info["outcome"]` when an episode ends."""
+class EpisodeJudgement:
+    """How a learning environment judged an episode (its `judge`), reported in
+    `info["outcome"]` when the episode ends. An agent's whole-episode result is
+    `hiprl.controllers.EpisodeOutcome`."""
 
     success: bool
     primitive_steps: int  # every primitive action: the paper's episode length
@@ -59,7 +61,7 @@ class LearningEnv(Protocol):
     def step(self, action: int, answer: int | None = None) -> tuple[MetaObservation, float, bool, dict]:
         """`answer` (an index into network.ANSWERS) is used only if the episode ends at this step.
         `info` holds "primitive_steps" (primitive actions this step took) and, when `done`,
-        "outcome" (an EpisodeOutcome)."""
+        "outcome" (an EpisodeJudgement)."""
         ...
 
 

@@ -19,7 +19,7 @@ from hiprl.controllers.answerer import answer as rule_based_answer
 from hiprl.controllers.navigator import NavigationConfig
 from hiprl.errors import ConfigError
 from hiprl.knowledge import FREE, OBJECT_MAP_CLASSES, object_map
-from hiprl.learning.environment import EpisodeOutcome, MetaObservation, RewardConfig
+from hiprl.learning.environment import EpisodeJudgement, MetaObservation, RewardConfig
 from hiprl.learning.network import ANSWERS
 from hiprl.perception import Detector
 from hiprl.planning import DOMAIN_PATH, Planner, load_domain
@@ -129,19 +129,19 @@ class KitchenEpisodeEnv:
             reading[answer_index(answered)] = 1.0
         return reading
 
-    def judge(self, answer: int | None, learner_steps: int, ended_by: str) -> EpisodeOutcome:
+    def judge(self, answer: int | None, learner_steps: int, ended_by: str) -> EpisodeJudgement:
         """IQA: the answer given is the true one; VSP: the task's goal holds in the true scene."""
         common = {"primitive_steps": self.run.actor.steps, "learner_steps": learner_steps, "ended_by": ended_by,
                   "details": {"trace": list(self.run.trace)}}
         if self.is_iqa:
             truth = answer_index(self.episode.answer)
-            return EpisodeOutcome(success=answer == truth, answer=ANSWERS[answer] if answer is not None else None,
+            return EpisodeJudgement(success=answer == truth, answer=ANSWERS[answer] if answer is not None else None,
                                   true_answer=truth, **common)
         from hiprl.tasks.vsp import vsp_success
 
-        return EpisodeOutcome(success=vsp_success(self.episode, self.sim.metadata()), **common)
+        return EpisodeJudgement(success=vsp_success(self.episode, self.sim.metadata()), **common)
 
-    def final_reward(self, outcome: EpisodeOutcome) -> float:
+    def final_reward(self, outcome: EpisodeJudgement) -> float:
         rewards = self.config.rewards
         return rewards.success if outcome.success else rewards.failure
 

@@ -10,7 +10,7 @@ import torch
 
 from hiprl.errors import ConfigError
 from hiprl.learning.checkpoint import load_checkpoint, train_command
-from hiprl.learning.environment import EpisodeOutcome, LearningEnv, MetaObservation
+from hiprl.learning.environment import EpisodeJudgement, LearningEnv, MetaObservation
 from hiprl.learning.network import ANSWERS, MetaControllerNetwork, NetworkConfig, observation_inputs
 from hiprl.learning.vocabulary import Vocabulary
 
@@ -86,7 +86,7 @@ def load_policy(path: str | Path, task: str | None = None, kind: str | None = No
     return policy_from_checkpoint(load_checkpoint(path, task=task, kind=kind), greedy=greedy, seed=seed)
 
 
-def run_episode(env: LearningEnv, policy: Policy, episode: Any, max_steps: int = 10_000) -> EpisodeOutcome:
+def run_episode(env: LearningEnv, policy: Policy, episode: Any, max_steps: int = 10_000) -> EpisodeJudgement:
     """One episode of `policy` in `env`; the environment's own budgets end it first."""
     policy.check(env)
     policy.reset()

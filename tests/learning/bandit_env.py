@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hiprl.learning.environment import EpisodeOutcome, MetaObservation, RewardConfig
+from hiprl.learning.environment import EpisodeJudgement, MetaObservation, RewardConfig
 
 IMAGE_SIZE = 16
 
@@ -46,7 +46,7 @@ class BanditEnv:
         if done:
             success = self.right == self.length
             reward += self.rewards.success if success else self.rewards.failure
-            info["outcome"] = EpisodeOutcome(success=success, primitive_steps=self.steps,
+            info["outcome"] = EpisodeJudgement(success=success, primitive_steps=self.steps,
                                              learner_steps=self.steps, ended_by="stopper")
         return self._observation(), reward, done, info
 
