@@ -1,6 +1,7 @@
 # HIP-RL's Meta-Controller, trained with A3C (hiprl.learning.training.TrainingSettings).
 # Sections mirror the dataclasses: a3c -> A3CConfig, network -> NetworkConfig's sizes,
-# environment -> HierarchicalConfig (with its EpisodeConfig and RewardConfig).
+# environment -> HierarchicalConfig (with its EpisodeConfig and RewardConfig),
+# imitation -> ImitationConfig (an optional warm start; 0 episodes is the paper's A3C alone).
 a3c:
   total_steps: 120000      # hierarchical steps (the paper converges within 120,000)
   workers: 2               # processes, one per CPU core; 1 trains in the main process
@@ -41,4 +42,12 @@ environment:
       success: 1.0
       failure: -1.0
       time_penalty: 0.02   # per hierarchical step
+imitation:
+  episodes: 0              # scripted demonstrations cloned before A3C (e.g. 300); 0: A3C from scratch
+  rounds: 3                # Explorer-Scanner-Planner rounds of the scripted sequence
+  epochs: 4
+  learning_rate: 5.0e-4
+  value_coef: 0.5
+  answer_coef: 1.0
+  max_grad_norm: 40.0
 episodes: 2000             # training episodes the workers cycle through

@@ -1,6 +1,6 @@
 # Train the configured controller (hiprl or learning_only) with A3C, on the training split.
 # Hyperparameters: conf/learning/<settings, or the controller's name>.yaml. Override one
-# with `+mode.a3c.total_steps=5000` (sections a3c, network, environment). resume: a
+# with `+mode.a3c.total_steps=5000` (sections a3c, network, environment, imitation). resume: a
 # checkpoint or training directory to continue from; a run on an output directory that
 # already holds a checkpoint resumes from it.
 _target_: hiprl.learning.training.train_mode
@@ -10,3 +10,4 @@ resume: null
 a3c: {}
 network: {}
 environment: {}
+imitation: {}

@@ -288,7 +288,8 @@ class _Trainer:
 
     def __init__(self, network_config: NetworkConfig, vocabulary: Vocabulary, config: A3CConfig,
                  factory: EnvironmentFactory, run_dir: Path, task: str, kind: str,
-                 resume_from: Path | None, logger: ExperimentLogger | None, metadata: dict[str, Any]) -> None:
+                 resume_from: Path | None, logger: ExperimentLogger | None, metadata: dict[str, Any],
+                 initial_weights: dict[str, torch.Tensor] | None = None) -> None:
         self.network_config, self.vocabulary, self.config = network_config, vocabulary, config
         self.factory, self.run_dir, self.task, self.kind = factory, run_dir, task, kind
         self.metadata = metadata
@@ -311,6 +312,8 @@ class _Trainer:
         if source is not None:
             self._restore(Path(source))
         else:
+            if initial_weights is not None:
+                model.load_state_dict(initial_weights)
             self.curves.keep_until(-1)
         model.share_memory()
         optimizer.share_memory()
@@ -464,12 +467,16 @@ def _differences(saved: NetworkConfig, wanted: NetworkConfig) -> str:
 def train(network_config: NetworkConfig, vocabulary: Vocabulary, config: A3CConfig,
           factory: EnvironmentFactory, run_dir: str | Path, task: str, kind: str = "hiprl",
           resume_from: str | Path | None = None, logger: ExperimentLogger | None = None,
-          metadata: dict[str, Any] | None = None) -> TrainingResult:
+          metadata: dict[str, Any] | None = None,
+          initial_weights: dict[str, torch.Tensor] | None = None) -> TrainingResult:
     """Train until `config.total_steps` learner steps, checkpointing into `run_dir/checkpoint.pt`.
 
-    Resumes from `resume_from`, or else from `run_dir`'s own checkpoint when it has one.
-    `kind` is the controller name the checkpoint is for ("hiprl" or "learning_only").
+    Resumes from `resume_from`, or else from `run_dir`'s own checkpoint when it has one;
+    a fresh run starts from `initial_weights` when given (a warm start), else from a
+    seeded initialisation. `kind` is the controller name the checkpoint is for
+    ("hiprl" or "learning_only").
     """
     trainer = _Trainer(network_config, vocabulary, config, factory, Path(run_dir), task, kind,
-                       Path(resume_from) if resume_from is not None else None, logger, dict(metadata or {}))
+                       Path(resume_from) if resume_from is not None else None, logger, dict(metadata or {}),
+                       initial_weights)
     return trainer.run()

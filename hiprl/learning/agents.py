@@ -1,9 +1,10 @@
-"""The learned agents the runner evaluates: HIP-RL (`controller=hiprl`) and Learning Only
-(`controller=learning_only`), each acting from a trained checkpoint.
+"""The agents of the learning package the runner evaluates: HIP-RL (`controller=hiprl`) and
+Learning Only (`controller=learning_only`), each acting from a trained checkpoint, and the
+hierarchy under its scripted Meta-Controller (`controller=scripted`), which needs none.
 
-Both have the runner's agent interface, `run_episode(sim, task, episode) ->
-EpisodeOutcome`. Without a `checkpoint` they use the one shipped for the task
-(`hiprl/learning/checkpoints/<controller>_<task>.pt`).
+All have the runner's agent interface, `run_episode(sim, task, episode) ->
+EpisodeOutcome`. Without a `checkpoint` the learned ones use the one shipped for the
+task (`hiprl/learning/checkpoints/<controller>_<task>.pt`).
 """
 
 from __future__ import annotations
@@ -16,7 +17,8 @@ from typing import Any
 from hiprl.controllers.agents import EpisodeOutcome
 from hiprl.controllers.navigator import NavigationConfig
 from hiprl.learning.environment import RewardConfig
-from hiprl.learning.hierarchical_env import HierarchicalConfig, HierarchicalEnv
+from hiprl.learning.hierarchical_env import DIRECT_CONTROLLERS, HierarchicalConfig, HierarchicalEnv
+from hiprl.learning.imitation import ScriptedMetaController
 from hiprl.learning.kitchen_env import EpisodeConfig, answer_value
 from hiprl.learning.learning_only import LearningOnlyConfig, LearningOnlyEnv
 from hiprl.learning.network import ANSWERS
@@ -29,6 +31,15 @@ CHECKPOINTS_DIR = Path(__file__).resolve().parent / "checkpoints"
 
 def shipped_checkpoint(kind: str, task: str) -> Path:
     return CHECKPOINTS_DIR / f"{kind}_{task}.pt"
+
+
+def agent_outcome(env: Any, judgement: Any, started: float) -> EpisodeOutcome:
+    """The runner's EpisodeOutcome of an episode a learning environment judged."""
+    answer = answer_value(ANSWERS.index(judgement.answer)) if judgement.answer is not None else None
+    seconds = {k: round(v, 4) for k, v in env.run.actor.seconds.items()}
+    seconds["total"] = round(time.perf_counter() - started, 4)
+    return EpisodeOutcome(answer, judgement.primitive_steps, judgement.ended_by, judgement.details["trace"], seconds,
+                          env.run.knowledge.view)
 
 
 @dataclass
@@ -72,12 +83,7 @@ class _LearnedAgent:
         policy = self.policy(task.name)
         policy.seed = episode.seed
         env = self.environment(sim, policy)
-        outcome = run_episode(env, policy, episode)
-        answer = answer_value(ANSWERS.index(outcome.answer)) if outcome.answer is not None else None
-        seconds = {k: round(v, 4) for k, v in env.run.actor.seconds.items()}
-        seconds["total"] = round(time.perf_counter() - started, 4)
-        return EpisodeOutcome(answer, outcome.primitive_steps, outcome.ended_by, outcome.details["trace"], seconds,
-                              env.run.knowledge.view)
+        return agent_outcome(env, run_episode(env, policy, episode), started)
 
 
 @dataclass
@@ -103,3 +109,35 @@ class LearningOnlyAgent(_LearnedAgent):
     def environment(self, sim: Any, policy: Policy) -> LearningOnlyEnv:
         return LearningOnlyEnv(lambda scene: sim, self.perception, self.navigation, self.planner,
                                LearningOnlyConfig(episode=self.episode_config()))
+
+
+@dataclass
+class ScriptedHierarchyAgent:
+    """The hierarchy under a fixed Meta-Controller (Scanner, Planner, then Explorer-Scanner-Planner
+    rounds until the Planner reaches its goal, then the Stopper with the rule-based Answerer's
+    reading): what HIP-RL's direct controllers achieve with no learning, and the teacher of
+    its imitation warm start."""
+
+    perception: Detector = field(default_factory=GroundTruthDetector)
+    navigation: NavigationConfig = field(default_factory=NavigationConfig)
+    planner: Planner | str = "fast_downward"
+    rounds: int = 3
+    controllers: tuple[str, ...] = DIRECT_CONTROLLERS
+    max_steps: int = 1000
+    max_hierarchical_steps: int = 40
+    planner_timeout: float = 10.0
+    merge_iou: float = 0.3
+    replan_every_step: bool = False
+
+    def __post_init__(self) -> None:
+        if isinstance(self.planner, str):
+            self.planner = get_planner(self.planner)
+        episode = EpisodeConfig(max_steps=self.max_steps, merge_iou=self.merge_iou,
+                                planner_timeout=self.planner_timeout, replan_every_step=self.replan_every_step)
+        self.config = HierarchicalConfig(controllers=tuple(self.controllers),
+                                         max_hierarchical_steps=self.max_hierarchical_steps, episode=episode)
+
+    def run_episode(self, sim: Any, task: Any, episode: Any) -> EpisodeOutcome:
+        started = time.perf_counter()
+        env = HierarchicalEnv(lambda scene: sim, self.perception, self.navigation, self.planner, self.config)
+        return agent_outcome(env, run_episode(env, ScriptedMetaController(env, self.rounds), episode), started)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 import torch
 
@@ -86,7 +86,17 @@ def load_policy(path: str | Path, task: str | None = None, kind: str | None = No
     return policy_from_checkpoint(load_checkpoint(path, task=task, kind=kind), greedy=greedy, seed=seed)
 
 
-def run_episode(env: LearningEnv, policy: Policy, episode: Any, max_steps: int = 10_000) -> EpisodeJudgement:
+class DecisionMaker(Protocol):
+    """What picks the learner's actions in an episode: a trained Policy, or a scripted one."""
+
+    def check(self, env: LearningEnv) -> None: ...
+
+    def reset(self) -> None: ...
+
+    def act(self, observation: MetaObservation) -> Decision: ...
+
+
+def run_episode(env: LearningEnv, policy: DecisionMaker, episode: Any, max_steps: int = 10_000) -> EpisodeJudgement:
     """One episode of `policy` in `env`; the environment's own budgets end it first."""
     policy.check(env)
     policy.reset()

@@ -3,9 +3,10 @@
 Hyperparameters live in `conf/learning/<name>.yaml` (`hiprl.yaml`,
 `learning_only.yaml`, ...), one section per dataclass: `a3c` (A3CConfig),
 `network` (NetworkConfig's sizes), `environment` (HierarchicalConfig or
-LearningOnlyConfig) and `episodes` (training episodes in the pool). Any key
-can be overridden from the command line through the mode's `a3c`, `network`
-and `environment` mappings.
+LearningOnlyConfig), `imitation` (ImitationConfig: HIP-RL's optional warm
+start by cloning the scripted controller sequence) and `episodes` (training
+episodes in the pool). Any key can be overridden from the command line
+through the mode's `a3c`, `network`, `environment` and `imitation` mappings.
 """
 
 from __future__ import annotations
@@ -19,26 +20,31 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import torch
 from omegaconf import OmegaConf
 
 from hiprl.controllers.navigator import NavigationConfig
 from hiprl.errors import ConfigError
 from hiprl.learning.a3c import A3CConfig, TrainingResult, train
+from hiprl.learning.checkpoint import CHECKPOINT_NAME
 from hiprl.learning.curves import ExperimentLogger
 from hiprl.learning.hierarchical_env import HierarchicalConfig, HierarchicalEnv
+from hiprl.learning.imitation import ImitationConfig, warm_start
 from hiprl.learning.kitchen_env import MAP_CHANNELS, KitchenFactory
 from hiprl.learning.learning_only import LearningOnlyConfig, LearningOnlyEnv
-from hiprl.learning.network import NetworkConfig
+from hiprl.learning.network import MetaControllerNetwork, NetworkConfig
 from hiprl.learning.vocabulary import default_vocabulary
 from hiprl.perception import Detector
 from hiprl.planning import Planner
 from hiprl.resources import CONF_DIR
 
 LEARNING_CONF_DIR = CONF_DIR / "learning"
+IMITATION_SUMMARY = "imitation.json"  # a warm-started run's demonstrations and cloning losses
 KINDS: dict[str, tuple[type, type]] = {  # controller -> (environment config, environment)
     "hiprl": (HierarchicalConfig, HierarchicalEnv),
     "learning_only": (LearningOnlyConfig, LearningOnlyEnv),
 }
+SECTIONS = ("a3c", "network", "environment", "imitation", "episodes")
 _NETWORK_DERIVED = ("actions", "vocabulary_size", "map_channels", "answer_head", "feature_dim", "image_size")
 
 
@@ -69,6 +75,7 @@ class TrainingSettings:
     network: dict[str, Any]  # NetworkConfig's sizes (what the environment does not fix)
     environment: HierarchicalConfig | LearningOnlyConfig
     episodes: int = 2000  # training episodes the workers cycle through
+    imitation: ImitationConfig = dataclasses.field(default_factory=ImitationConfig)  # off unless imitation.episodes > 0 (HIP-RL only)
 
     @classmethod
     def load(cls, kind: str, name: str | None = None, overrides: Mapping[str, Any] | None = None) -> TrainingSettings:
@@ -81,20 +88,25 @@ class TrainingSettings:
             raise ConfigError(f"no training settings {path.name} in {LEARNING_CONF_DIR} (available: {available})")
         merged = OmegaConf.merge(OmegaConf.load(path), OmegaConf.create(dict(overrides or {})))
         values = OmegaConf.to_container(merged, resolve=True)
-        unknown = sorted(set(values) - {"a3c", "network", "environment", "episodes"})
+        unknown = sorted(set(values) - set(SECTIONS))
         if unknown:
-            raise ConfigError(f"{path.name}: unknown section {unknown[0]!r} (sections: a3c, network, environment, episodes)")
+            raise ConfigError(f"{path.name}: unknown section {unknown[0]!r} (sections: {', '.join(SECTIONS)})")
         network = dict(values.get("network") or {})
         sizes = {f.name for f in dataclasses.fields(NetworkConfig)} - set(_NETWORK_DERIVED)
         bad = sorted(set(network) - sizes)
         if bad:
             raise ConfigError(f"network.{bad[0]}: unknown or derived key (network sizes: {', '.join(sorted(sizes))})")
+        imitation = from_mapping(ImitationConfig, values.get("imitation") or {}, "imitation")
+        if imitation.episodes > 0 and kind != "hiprl":
+            raise ConfigError(f"imitation.episodes={imitation.episodes}: the imitation warm start is for HIP-RL's "
+                              f"Meta-Controller, not {kind}")
         return cls(
             kind=kind,
             a3c=from_mapping(A3CConfig, values.get("a3c") or {}, "a3c"),
             network={k: tuple(v) if isinstance(v, list) else v for k, v in network.items()},
             environment=from_mapping(KINDS[kind][0], values.get("environment") or {}, "environment"),
             episodes=int(values.get("episodes", 2000)),
+            imitation=imitation,
         )
 
     def network_config(self, task: str) -> NetworkConfig:
@@ -129,8 +141,22 @@ def train_controller(settings: TrainingSettings, task: Any, make_simulator: Call
     )
     metadata = {"settings": json.loads(json.dumps(dataclasses.asdict(settings), default=str)),
                 "navigation": navigation.mode, "perception": type(perception).__name__}
-    return train(settings.network_config(task.name), default_vocabulary(), settings.a3c, factory, run_dir,
-                 task=task.name, kind=settings.kind, resume_from=resume_from, logger=logger, metadata=metadata)
+    network_config = settings.network_config(task.name)
+    run_dir = Path(run_dir)
+    fresh = resume_from is None and not (run_dir / CHECKPOINT_NAME).is_file()
+    initial_weights = None
+    if fresh and settings.imitation.episodes > 0:
+        torch.manual_seed(settings.a3c.seed)
+        network = MetaControllerNetwork(network_config)
+        summary = warm_start(network, default_vocabulary(), factory, settings.imitation, settings.a3c.discount,
+                             settings.a3c.workers, settings.a3c.seed)
+        run_dir.mkdir(parents=True, exist_ok=True)
+        (run_dir / IMITATION_SUMMARY).write_text(json.dumps(summary, indent=2) + "\n")
+        metadata["imitation"] = {key: value for key, value in summary.items() if key != "epochs"}
+        initial_weights = network.state_dict()
+    return train(network_config, default_vocabulary(), settings.a3c, factory, run_dir,
+                 task=task.name, kind=settings.kind, resume_from=resume_from, logger=logger, metadata=metadata,
+                 initial_weights=initial_weights)
 
 
 def _build_simulator(node: dict, scene: str) -> Any:
@@ -140,7 +166,8 @@ def _build_simulator(node: dict, scene: str) -> Any:
 
 
 def train_mode(cfg: Any, settings: str | None = None, resume: str | None = None,
-               a3c: dict | None = None, network: dict | None = None, environment: dict | None = None) -> dict:
+               a3c: dict | None = None, network: dict | None = None, environment: dict | None = None,
+               imitation: dict | None = None) -> dict:
     """The run function of `mode=train`: trains the configured controller and writes its
     checkpoint and learning curves into the Hydra output directory."""
     from hydra.core.hydra_config import HydraConfig
@@ -150,7 +177,8 @@ def train_mode(cfg: Any, settings: str | None = None, resume: str | None = None,
     runtime = HydraConfig.get().runtime
     run_dir = Path(runtime.output_dir)
     kind = runtime.choices.get("controller")
-    overrides = {k: v for k, v in (("a3c", a3c), ("network", network), ("environment", environment)) if v}
+    sections = (("a3c", a3c), ("network", network), ("environment", environment), ("imitation", imitation))
+    overrides = {k: v for k, v in sections if v}
     loaded = TrainingSettings.load(kind, settings, OmegaConf.to_container(OmegaConf.create(overrides)))
     logger = build(cfg.logger)
     logger.start(run_dir, name=run_dir.name, config=OmegaConf.to_container(cfg, resolve=True))

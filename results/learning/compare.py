@@ -23,11 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from hiprl.controllers import NavigationConfig, PlannerOnlyAgent
-from hiprl.learning.agents import HiprlAgent
-from hiprl.learning.hierarchical_env import HierarchicalConfig, HierarchicalEnv
-from hiprl.learning.kitchen_env import EpisodeConfig
-from hiprl.learning.network import ANSWERS
-from hiprl.perception import GroundTruthDetector
+from hiprl.learning.agents import HiprlAgent, ScriptedHierarchyAgent
 from hiprl.planning import get_planner
 from hiprl.sim.kitchen import KitchenSimulator
 from hiprl.tasks.task import IQATask, VSPTask
@@ -35,35 +31,16 @@ from hiprl.tasks.task import IQATask, VSPTask
 HERE = Path(__file__).resolve().parent
 
 
-def scripted_episode(env: HierarchicalEnv, episode, rounds: int) -> dict:
-    """Scanner, Planner, [Explorer, Scanner, Planner] x rounds while the goal is not reached, Stopper."""
-    observation = env.reset(episode)
-    index = {name: i for i, name in enumerate(env.actions)}
-    sequence = ["scanner", "planner"]
-    for _ in range(rounds):
-        sequence += ["explorer", "scanner", "planner"]
-    done, info = False, {}
-    for name in sequence:
-        reading = observation.features[-len(ANSWERS) - 3:-3]
-        observation, _, done, info = env.step(index[name], int(reading.argmax()))
-        if done or (name == "planner" and info["status"] == "goal_reached"):
-            break
-    if not done:
-        reading = observation.features[-len(ANSWERS) - 3:-3]
-        _, _, done, info = env.step(index["stopper"], int(reading.argmax()))
-    outcome = info["outcome"]
-    return {"success": outcome.success, "length": outcome.primitive_steps, "status": outcome.ended_by,
-            "controllers": [entry["controller"] for entry in outcome.details["trace"]]}
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--task", choices=("iqa", "vsp"), required=True)
     parser.add_argument("--episodes", type=int, default=40)
-    parser.add_argument("--checkpoint", required=True)
+    parser.add_argument("--checkpoint", help="HIP-RL's checkpoint (default: the one shipped for the task)")
+    parser.add_argument("--out", help="the JSONL to append to (default: results/learning/compare_<task>.jsonl)")
     parser.add_argument("--navigation", choices=("gt", "mapped"), default="mapped")
     parser.add_argument("--rounds", type=int, default=3)
-    parser.add_argument("--agents", default="hiprl,planner_only,scripted")
+    parser.add_argument("--agents", default="hiprl,planner_only,scripted", help="comma-separated, from "
+                        "hiprl, planner_only, scripted")
     parser.add_argument("--greedy", action="store_true", help="HIP-RL takes its most probable controller")
     args = parser.parse_args()
 
@@ -71,12 +48,15 @@ def main() -> None:
     episodes = task.episodes("unseen", count=args.episodes, seed=0)
     navigation = NavigationConfig(mode=args.navigation)
     planner = get_planner("fast_downward")
-    agents = args.agents.split(",")
-    hiprl = HiprlAgent(checkpoint=args.checkpoint, task=args.task, navigation=navigation, planner=planner,
-                       greedy=args.greedy)
-    planner_only = PlannerOnlyAgent(planner=planner, navigation=navigation)
+    makers = {
+        "hiprl": lambda: HiprlAgent(checkpoint=args.checkpoint, task=args.task, navigation=navigation,
+                                    planner=planner, greedy=args.greedy),
+        "planner_only": lambda: PlannerOnlyAgent(planner=planner, navigation=navigation),
+        "scripted": lambda: ScriptedHierarchyAgent(navigation=navigation, planner=planner, rounds=args.rounds),
+    }
+    agents = {name: makers[name]() for name in args.agents.split(",")}
     simulators: dict[str, KitchenSimulator] = {}
-    out = HERE / f"compare_{args.task}.jsonl"
+    out = Path(args.out) if args.out else HERE / f"compare_{args.task}.jsonl"
     rows = [json.loads(line) for line in out.read_text().splitlines()] if out.is_file() else []
     done = {(row["agent"], row["episode"]) for row in rows}  # a rerun goes on where the last one stopped
     for number, episode in enumerate(episodes):
@@ -85,20 +65,14 @@ def main() -> None:
         if episode.scene not in simulators:
             simulators[episode.scene] = KitchenSimulator(episode.scene, 128, 128)
         sim = simulators[episode.scene]
-        for name in agents:
+        for name, agent in agents.items():
             if (name, number) in done:
                 continue
             started = time.perf_counter()
-            if name == "scripted":
-                env = HierarchicalEnv(lambda scene, room=sim: room, GroundTruthDetector(), navigation, planner,
-                                      HierarchicalConfig(episode=EpisodeConfig()))
-                row = scripted_episode(env, episode, args.rounds)
-            else:
-                agent = hiprl if name == "hiprl" else planner_only
-                outcome = agent.run_episode(sim, task, episode)
-                record = task.score(episode, outcome, sim.metadata())
-                row = {"success": record.success, "length": outcome.length, "status": outcome.status,
-                       "controllers": [entry["controller"] for entry in outcome.trace]}
+            outcome = agent.run_episode(sim, task, episode)
+            record = task.score(episode, outcome, sim.metadata())
+            row = {"success": record.success, "length": outcome.length, "status": outcome.status,
+                   "controllers": [entry["controller"] for entry in outcome.trace]}
             row.update(agent=name, episode=number, scene=episode.scene, seed=episode.seed,
                        seconds=round(time.perf_counter() - started, 2))
             rows.append(row)

@@ -61,3 +61,22 @@ class BanditFactory:
 
     def episode(self, worker: int, index: int) -> int:
         return int(np.random.SeedSequence([self.seed, worker, index]).generate_state(1)[0])
+
+
+class BanditTeacher:
+    """Always right: a teacher for the imitation machinery (it reads the bandit's answer key)."""
+
+    def __init__(self, env: BanditEnv) -> None:
+        self.env = env
+
+    def check(self, env: BanditEnv) -> None:
+        assert env is self.env
+
+    def reset(self) -> None:
+        pass
+
+    def act(self, observation: MetaObservation):
+        from hiprl.learning.policy import Decision
+
+        action = int(self.env.correct[self.env.steps])
+        return Decision(action, BanditEnv.actions[action], None, None)

@@ -150,3 +150,30 @@ def test_a_time_limit_stops_training_with_a_checkpoint(tmp_path):
     result = run(tmp_path, factory=BanditFactory(length=3), total_steps=10**9, time_limit_s=1.0)
     assert 0 < result.hierarchical_steps < 10**9
     assert int(load_checkpoint(tmp_path)["counters"][0]) == result.hierarchical_steps
+
+
+def test_a_fresh_run_starts_from_the_weights_it_is_given(tmp_path):
+    from hiprl.learning.network import MetaControllerNetwork
+
+    torch.manual_seed(123)
+    warm = MetaControllerNetwork(network_config()).state_dict()
+    # A learning rate too small to move anything: the weights trained are the ones given.
+    train(network_config(), default_vocabulary(), a3c_config(total_steps=5, learning_rate=1e-12), BanditFactory(),
+          tmp_path / "warm", task="vsp", initial_weights=warm)
+    started_warm = load_checkpoint(tmp_path / "warm")["model"]
+    assert all(torch.allclose(started_warm[name], tensor, atol=1e-6) for name, tensor in warm.items())
+    run(tmp_path / "cold", total_steps=5, learning_rate=1e-12)
+    started_cold = load_checkpoint(tmp_path / "cold")["model"]
+    assert not all(torch.allclose(started_cold[name], tensor, atol=1e-6) for name, tensor in warm.items())
+
+
+def test_demonstrations_are_the_same_from_one_worker_or_two():
+    from bandit_env import BanditTeacher
+
+    from hiprl.learning.imitation import collect_demonstrations
+
+    factory = BanditFactory(length=2)
+    one = collect_demonstrations(factory, BanditTeacher, count=5, workers=1)
+    two = collect_demonstrations(factory, BanditTeacher, count=5, workers=2)
+    assert [(d.actions, d.rewards) for d in one] == [(d.actions, d.rewards) for d in two]
+    assert all(d.outcome.success for d in one) and len(one) == 5

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import torch
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "controllers"))
 from fake_kitchen import FakeKitchen
@@ -187,3 +188,51 @@ def test_a_tiny_training_run_beats_a_random_policy(tmp_path):
                              episodes)
     learned = _mean_return(env, trained, episodes)
     assert learned > untrained + 0.25, (learned, untrained, result.curve)
+
+
+def test_the_scripted_sequence_scans_plans_and_stops_once_the_goal_holds():
+    from hiprl.learning.imitation import ScriptedMetaController, demonstrate
+
+    env, _ = _environment({"Mug|1": CABINET.object_id})
+    demo = demonstrate(env, ScriptedMetaController(env), MUG_IN_ROOM)
+    assert [env.actions[a] for a in demo.actions] == ["scanner", "planner", "stopper"]
+    assert demo.outcome.success and demo.outcome.answer == "yes"
+    assert demo.returns(1.0)[0] == pytest.approx(sum(demo.rewards)) == pytest.approx(1.0 - 3 * 0.05)
+    # An ablation's missing controller is left out of the sequence.
+    ablated, _ = _environment({}, controllers=("planner", "explorer", "stopper"))
+    teacher = ScriptedMetaController(ablated, rounds=1)
+    assert teacher.sequence == ["planner", "explorer", "planner"]
+
+
+def test_cloning_the_scripted_sequence_makes_the_network_follow_it():
+    from hiprl.learning.imitation import (
+        ImitationConfig,
+        ScriptedMetaController,
+        clone,
+        collect_demonstrations,
+    )
+    from hiprl.learning.network import MetaControllerNetwork, NetworkConfig
+    from hiprl.learning.policy import Policy
+    from hiprl.learning.vocabulary import default_vocabulary
+
+    factory = MugOnCounterFactory(controllers=("planner", "explorer", "scanner", "stopper"))
+    demonstrations = collect_demonstrations(factory, ScriptedMetaController, count=6)
+    assert [d.outcome.true_answer for d in demonstrations] == [
+        YES if factory.episode(0, i).answer else NO for i in range(6)]
+    env = factory.make_env(0)
+    config = NetworkConfig(actions=env.actions, vocabulary_size=len(default_vocabulary()), map_channels=MAP_CHANNELS,
+                           answer_head=True, feature_dim=env.feature_dim, image_size=16, map_conv_channels=(8,),
+                           image_conv_channels=(8,), word_dim=8, text_dim=8, attention_dim=8, image_gru_dim=8,
+                           hidden_dim=32)
+    torch.manual_seed(0)
+    network = MetaControllerNetwork(config)
+    history = clone(network, default_vocabulary(), demonstrations,
+                    ImitationConfig(episodes=6, epochs=30, learning_rate=3e-3), discount=0.99)
+    assert history[-1]["policy_loss"] < history[0]["policy_loss"] / 4
+    assert history[-1]["agreement"] == 1.0
+    policy = Policy(network, default_vocabulary(), task="iqa", kind="hiprl", greedy=True)
+    for demo in demonstrations:
+        policy.reset()
+        chosen = [policy.act(observation) for observation in demo.observations]
+        assert [d.action for d in chosen] == demo.actions
+        assert chosen[-1].answer == demo.outcome.true_answer

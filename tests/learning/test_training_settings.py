@@ -1,0 +1,57 @@
+"""`mode=train`'s settings: conf/learning/*.yaml read into the typed sections, bad values
+failing in one line before any training starts."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+from hiprl.errors import ConfigError
+from hiprl.learning.hierarchical_env import DIRECT_CONTROLLERS
+from hiprl.learning.imitation import ImitationConfig
+from hiprl.learning.training import TrainingSettings
+
+
+def test_the_shipped_settings_load_into_their_sections():
+    settings = TrainingSettings.load("hiprl")
+    assert settings.environment.controllers == DIRECT_CONTROLLERS
+    assert settings.imitation == ImitationConfig(episodes=0)  # A3C alone, as the paper trains
+    network = settings.network_config("iqa")
+    assert network.answer_head and network.actions == DIRECT_CONTROLLERS
+    assert not settings.network_config("vsp").answer_head
+
+
+def test_overrides_reach_nested_sections():
+    settings = TrainingSettings.load("hiprl", overrides={
+        "a3c": {"learning_rate": 3e-4}, "imitation": {"episodes": 50},
+        "environment": {"controllers": ["planner", "explorer", "stopper"], "episode": {"rewards": {"time_penalty": 0.01}}},
+    })
+    assert settings.a3c.learning_rate == 3e-4 and settings.imitation.episodes == 50
+    assert settings.environment.controllers == ("planner", "explorer", "stopper")
+    assert settings.environment.episode.rewards.time_penalty == 0.01
+    assert settings.network_config("vsp").actions == ("planner", "explorer", "stopper")
+
+
+@pytest.mark.parametrize(("kind", "overrides", "message"), [
+    ("hiprl", {"imitation": {"episode": 5}}, "imitation.episode: unknown key"),
+    ("hiprl", {"a3c": {"workers": 0}}, "a3c.workers=0"),
+    ("hiprl", {"network": {"actions": ["planner"]}}, "network.actions: unknown or derived key"),
+    ("hiprl", {"environment": {"controllers": ["planner", "explorer"]}}, "needs the stopper"),
+    ("learning_only", {"imitation": {"episodes": 5}}, "warm start is for HIP-RL"),
+    ("oracle", {}, "trains controller=hiprl or controller=learning_only"),
+])
+def test_bad_settings_fail_in_one_line(kind, overrides, message):
+    with pytest.raises(ConfigError, match=message) as error:
+        TrainingSettings.load(kind, overrides=overrides)
+    assert "\n" not in str(error.value)
+
+
+def test_a_bad_training_override_stops_the_command_before_it_trains(tmp_path):
+    command = [sys.executable, "-m", "hiprl", "mode=train", "task=vsp", "+mode.imitation.epochs=0",
+               f"hydra.run.dir={tmp_path}"]
+    result = subprocess.run(command, check=False, capture_output=True, text=True, timeout=120)
+    assert result.returncode == 2
+    assert result.stderr.strip().splitlines() == ["hiprl: error: imitation.epochs=0: must be at least 1"]
+    assert not (tmp_path / "checkpoint.pt").exists()
