@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from enum import Enum
-from typing import Any
+from typing import Any, Optional
 
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING
@@ -37,6 +37,10 @@ class EvalConfig:
     # SSPL's b. Chosen in conf/config.yaml's defaults list.
     reference: Any = MISSING
     baseline: Any = MISSING
+    # An earlier evaluation (its output directory or episodes.jsonl) of the same
+    # episodes with the same reference, baseline, simulator, navigation and planner:
+    # its l_i and baseline successes are reused instead of running those controllers again.
+    reference_from: Optional[str] = None  # noqa: UP045 (OmegaConf reads Optional, not X | None)
 
 
 @dataclass

@@ -3,8 +3,10 @@
 Each episode is run by the configured controller, by the reference controller
 (the planner with global information, whose path length is the episode's l_i
 for SPL) and by the baseline controller (Language Only, whose accuracy is
-SSPL's b). Episodes are spread over `eval.workers` processes; each process
-builds its components once and keeps a simulator per room.
+SSPL's b); with `eval.reference_from` the last two come from an earlier
+evaluation of the same episodes instead. Episodes are spread over
+`eval.workers` processes; each process builds its components once and keeps
+a simulator per room.
 """
 
 from __future__ import annotations
@@ -24,22 +26,65 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
+from hiprl.errors import ConfigError
 from hiprl.runner.build import build, build_agent
 from hiprl.tasks.metrics import EpisodeRecord, summarize
 
 SIMULATORS_KEPT = 5  # rooms whose simulator a worker keeps built (the unseen split has 5)
 
 
-class EpisodeWorker:
-    """Builds one config's components once; runs and scores episodes with them."""
+REFERENCE_KEYS = ("shortest_path_length", "reference_success", "baseline_success")
 
-    def __init__(self, cfg: DictConfig):
+
+def reference_rows_path(location: str) -> Path:
+    """episodes.jsonl of an earlier evaluation, given it or its output directory."""
+    path = Path(location)
+    if path.is_dir():
+        path = path / "episodes.jsonl"
+    if not path.is_file():
+        raise ConfigError(f"eval.reference_from={location}: no episodes.jsonl there (give an earlier "
+                          f"evaluation's output directory or its episodes.jsonl)")
+    return path
+
+
+def _episode_key(scene: str, seed: int, text: str) -> tuple[str, int, str]:
+    return scene, int(seed), text
+
+
+def load_reference_rows(location: str, task: Any, episodes: list[Any]) -> dict[tuple[str, int, str], dict]:
+    """The reference and baseline results of `episodes` in an earlier evaluation, by episode.
+    A one-line ConfigError when that evaluation lacks any of them."""
+    path = reference_rows_path(location)
+    rows = {}
+    for line in path.read_text().splitlines():
+        if line.strip():
+            row = json.loads(line)
+            if task.text_field in row and all(key in row for key in REFERENCE_KEYS):
+                rows[_episode_key(row["scene"], row["seed"], row[task.text_field])] = {k: row[k] for k in REFERENCE_KEYS}
+    missing = [e for e in episodes if _episode_key(e.scene, e.seed, getattr(e, task.text_field)) not in rows]
+    if missing:
+        raise ConfigError(f"eval.reference_from={location}: {len(missing)} of the {len(episodes)} episodes are not "
+                          f"in {path.name} (first: {missing[0].scene} seed {missing[0].seed}); it must be an "
+                          f"evaluation of the same {task.name} task, split and seed")
+    return rows
+
+
+class EpisodeWorker:
+    """Builds one config's components once; runs and scores episodes with them.
+
+    With `reference_rows` (from `load_reference_rows`) the reference and baseline
+    controllers are not built: their results for each episode are looked up.
+    """
+
+    def __init__(self, cfg: DictConfig, reference_rows: dict[tuple[str, int, str], dict] | None = None):
         self.cfg = cfg
         self.task = build(cfg.task)
         self.agent = build_agent(cfg.controller, cfg)
-        same_as_agent = cfg.eval.reference == cfg.controller
-        self.reference = self.agent if same_as_agent else build_agent(cfg.eval.reference, cfg)
-        self.baseline = build_agent(cfg.eval.baseline, cfg)
+        self.reference_rows = reference_rows
+        if reference_rows is None:
+            same_as_agent = cfg.eval.reference == cfg.controller
+            self.reference = self.agent if same_as_agent else build_agent(cfg.eval.reference, cfg)
+            self.baseline = build_agent(cfg.eval.baseline, cfg)
         self._simulators: OrderedDict[str, Any] = OrderedDict()
 
     def simulator(self, scene: str) -> Any:
@@ -57,6 +102,21 @@ class EpisodeWorker:
         simulator = self.simulator(episode.scene)
         outcome = self.agent.run_episode(simulator, self.task, episode)
         record = self.task.score(episode, outcome, simulator.metadata())
+        if self.reference_rows is not None:
+            known = self.reference_rows[_episode_key(episode.scene, episode.seed, getattr(episode, self.task.text_field))]
+        else:
+            known = self._run_reference_and_baseline(simulator, episode, outcome, record)
+        row = replace(record, shortest_path_length=known["shortest_path_length"]).to_dict()
+        row[self.task.text_field] = row.pop("text")
+        return {
+            **row,
+            "status": outcome.status,
+            "reference_success": known["reference_success"],
+            "baseline_success": known["baseline_success"],
+            "seconds": round(time.perf_counter() - started, 3),
+        }
+
+    def _run_reference_and_baseline(self, simulator: Any, episode: Any, outcome: Any, record: Any) -> dict:
         if self.reference is self.agent:
             reference, reference_record = outcome, record
         else:
@@ -64,23 +124,16 @@ class EpisodeWorker:
             reference_record = self.task.score(episode, reference, simulator.metadata())
         baseline = self.baseline.run_episode(simulator, self.task, episode)
         baseline_record = self.task.score(episode, baseline, simulator.metadata())
-        row = replace(record, shortest_path_length=reference.length).to_dict()
-        row[self.task.text_field] = row.pop("text")
-        return {
-            **row,
-            "status": outcome.status,
-            "reference_success": reference_record.success,
-            "baseline_success": baseline_record.success,
-            "seconds": round(time.perf_counter() - started, 3),
-        }
+        return {"shortest_path_length": reference.length, "reference_success": reference_record.success,
+                "baseline_success": baseline_record.success}
 
 
 _worker: EpisodeWorker | None = None
 
 
-def _init_worker(cfg_yaml: str) -> None:
+def _init_worker(cfg_yaml: str, reference_rows: dict | None) -> None:
     global _worker
-    _worker = EpisodeWorker(OmegaConf.create(cfg_yaml))
+    _worker = EpisodeWorker(OmegaConf.create(cfg_yaml), reference_rows)
 
 
 def _run_in_worker(episode: Any) -> dict[str, Any]:
@@ -88,29 +141,31 @@ def _run_in_worker(episode: Any) -> dict[str, Any]:
     return _worker.run(episode)
 
 
-def iter_results(cfg: DictConfig, episodes: list[Any]) -> Iterator[tuple[int, dict[str, Any]]]:
+def iter_results(cfg: DictConfig, episodes: list[Any],
+                 reference_rows: dict | None = None) -> Iterator[tuple[int, dict[str, Any]]]:
     """(episode index, result) as episodes finish, in any order when there are several workers."""
     if cfg.eval.workers == 1:
-        worker = EpisodeWorker(cfg)
+        worker = EpisodeWorker(cfg, reference_rows)
         for index, episode in enumerate(episodes):
             yield index, worker.run(episode)
         return
     cfg_yaml = OmegaConf.to_yaml(cfg, resolve=True)
     context = multiprocessing.get_context("spawn")  # no forked MuJoCo/EGL state
     with ProcessPoolExecutor(cfg.eval.workers, mp_context=context, initializer=_init_worker,
-                             initargs=(cfg_yaml,)) as pool:
+                             initargs=(cfg_yaml, reference_rows)) as pool:
         futures = {pool.submit(_run_in_worker, episode): i for i, episode in enumerate(episodes)}
         for future in as_completed(futures):
             yield futures[future], future.result()
 
 
-def run_episodes(cfg: DictConfig, episodes: list[Any], partial: Path) -> list[dict[str, Any]]:
+def run_episodes(cfg: DictConfig, episodes: list[Any], partial: Path,
+                 reference_rows: dict | None = None) -> list[dict[str, Any]]:
     """Results of every episode, in episode order, with a progress bar. Each result is also
     appended to `partial` as it arrives, so a long run shows (and keeps) its progress."""
     results: dict[int, dict[str, Any]] = {}
     progress = None
     with open(partial, "w") as stream:
-        for index, result in iter_results(cfg, episodes):
+        for index, result in iter_results(cfg, episodes, reference_rows):
             if progress is None:  # after the first episode: components built, checkpoints loaded
                 progress = tqdm(total=len(episodes), desc="episodes", unit="ep", disable=not cfg.eval.progress,
                                 file=sys.stderr)
@@ -154,10 +209,12 @@ def evaluate(cfg: DictConfig) -> dict[str, Any]:
     logger = build(cfg.logger)
     logger.start(out_dir, name=out_dir.name, config=OmegaConf.to_container(cfg, resolve=True))
     task = build(cfg.task)
-    episodes = task.episodes(cfg.split, count=cfg.eval.episodes, seed=cfg.seed)
+    episodes = list(task.episodes(cfg.split, count=cfg.eval.episodes, seed=cfg.seed))
+    reference_from = cfg.eval.reference_from
+    reference_rows = load_reference_rows(reference_from, task, episodes) if reference_from is not None else None
     started = time.perf_counter()
     partial = out_dir / "episodes.partial.jsonl"
-    results = run_episodes(cfg, list(episodes), partial)
+    results = run_episodes(cfg, episodes, partial, reference_rows)
     seconds = time.perf_counter() - started
     record_keys = {f.name for f in fields(EpisodeRecord)}
     records = [EpisodeRecord(text=result[task.text_field], **{k: v for k, v in result.items() if k in record_keys})
@@ -177,6 +234,7 @@ def evaluate(cfg: DictConfig) -> dict[str, Any]:
         **summarize(records, task=task.name, baseline_accuracy=baseline_accuracy),
         "seconds": round(seconds, 2),
         "episodes_per_second": len(results) / seconds if seconds > 0 else 0.0,
+        "reference_from": reference_from,
     }
     (out_dir / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
     logger.summary(metrics)

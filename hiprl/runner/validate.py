@@ -123,3 +123,7 @@ def validate_config(cfg: DictConfig) -> None:
         validate_component(group, cfg[group])
     validate_component("eval.reference", cfg.eval.reference)
     validate_component("eval.baseline", cfg.eval.baseline)
+    if cfg.eval.reference_from is not None:
+        from hiprl.runner.evaluate import reference_rows_path
+
+        reference_rows_path(cfg.eval.reference_from)

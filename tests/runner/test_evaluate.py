@@ -51,3 +51,27 @@ def test_workers_give_the_same_results_as_one_process(tmp_path: Path) -> None:
     parallel = evaluate(tmp_path / "parallel", "task=vsp", "eval.episodes=2", "eval.workers=2")[1]
     strip = lambda runs: [{k: v for k, v in e.items() if k != "seconds"} for e in runs]  # noqa: E731
     assert strip(serial) == strip(parallel)
+
+
+def test_reference_from_reuses_an_earlier_runs_reference_and_baseline(tmp_path: Path) -> None:
+    _, earlier = evaluate(tmp_path / "earlier", "task=vsp", "eval.episodes=2")
+    # Language Only as the reference would give l_i = 0: reused rows show it was not run.
+    metrics, reused = evaluate(tmp_path / "reused", "task=vsp", "eval.episodes=2",
+                               "controller@eval.reference=language_only", f"eval.reference_from={tmp_path / 'earlier'}")
+    keys = ("shortest_path_length", "reference_success", "baseline_success")
+    assert [[e[k] for k in keys] for e in reused] == [[e[k] for k in keys] for e in earlier]
+    assert metrics["reference_from"] == str(tmp_path / "earlier")
+
+
+@pytest.mark.parametrize(("overrides", "message"), [
+    (["eval.reference_from=/nowhere"], "eval.reference_from=/nowhere: no episodes.jsonl there"),
+    (["seed=5"], "2 of the 2 episodes are not in episodes.jsonl"),
+])
+def test_reference_from_must_hold_the_same_episodes(tmp_path: Path, overrides: list[str], message: str) -> None:
+    evaluate(tmp_path / "earlier", "task=iqa", "eval.episodes=2")
+    command = [sys.executable, "-m", "hiprl", *FAST, "task=iqa", "eval.episodes=2",
+               f"eval.reference_from={tmp_path / 'earlier'}", *overrides, f"hydra.run.dir={tmp_path / 'run'}"]
+    result = subprocess.run(command, check=False, capture_output=True, text=True, timeout=300)
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0], result.stderr
