@@ -49,7 +49,7 @@ def test_seeded_evaluation_is_reproducible(tmp_path: Path) -> None:
 def test_workers_give_the_same_results_as_one_process(tmp_path: Path) -> None:
     serial = evaluate(tmp_path / "serial", "task=vsp", "eval.episodes=2")[1]
     parallel = evaluate(tmp_path / "parallel", "task=vsp", "eval.episodes=2", "eval.workers=2")[1]
-    strip = lambda runs: [{k: v for k, v in e.items() if k != "seconds"} for e in runs]  # noqa: E731
+    strip = lambda runs: [{k: v for k, v in e.items() if k != "seconds"} for e in runs]
     assert strip(serial) == strip(parallel)
 
 
