@@ -16,7 +16,7 @@ FAST = ["controller=random", "controller@eval.reference=random", "controller@eva
 def evaluate(run_dir: Path, *overrides: str) -> tuple[dict, list[dict]]:
     result = subprocess.run(
         [sys.executable, "-m", "hiprl", *FAST, *overrides, f"hydra.run.dir={run_dir}"],
-        capture_output=True, text=True, timeout=300,
+        check=False, capture_output=True, text=True, timeout=300,
     )
     assert result.returncode == 0, result.stderr
     metrics = json.loads((run_dir / "metrics.json").read_text())
