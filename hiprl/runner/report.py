@@ -19,6 +19,7 @@ METHOD_NAMES = {
     "learning_only": "Learning Only",
     "language_only": "Language Only",
     "random": "Random",
+    "scripted": "Scripted hierarchy",
 }
 
 
