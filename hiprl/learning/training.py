@@ -26,7 +26,7 @@ from omegaconf import OmegaConf
 from hiprl.controllers.navigator import NavigationConfig
 from hiprl.errors import ConfigError
 from hiprl.learning.a3c import A3CConfig, TrainingResult, train
-from hiprl.learning.checkpoint import CHECKPOINT_NAME
+from hiprl.learning.checkpoint import CHECKPOINT_NAME, save_checkpoint
 from hiprl.learning.curves import ExperimentLogger
 from hiprl.learning.hierarchical_env import HierarchicalConfig, HierarchicalEnv
 from hiprl.learning.imitation import ImitationConfig, warm_start
@@ -40,6 +40,7 @@ from hiprl.resources import CONF_DIR
 
 LEARNING_CONF_DIR = CONF_DIR / "learning"
 IMITATION_SUMMARY = "imitation.json"  # a warm-started run's demonstrations and cloning losses
+IMITATION_CHECKPOINT = "imitation.pt"  # its cloned policy, before any A3C update
 KINDS: dict[str, tuple[type, type]] = {  # controller -> (environment config, environment)
     "hiprl": (HierarchicalConfig, HierarchicalEnv),
     "learning_only": (LearningOnlyConfig, LearningOnlyEnv),
@@ -150,10 +151,15 @@ def train_controller(settings: TrainingSettings, task: Any, make_simulator: Call
         network = MetaControllerNetwork(network_config)
         summary = warm_start(network, default_vocabulary(), factory, settings.imitation, settings.a3c.discount,
                              settings.a3c.workers, settings.a3c.seed)
-        run_dir.mkdir(parents=True, exist_ok=True)
+        (run_dir / IMITATION_SUMMARY).parent.mkdir(parents=True, exist_ok=True)
         (run_dir / IMITATION_SUMMARY).write_text(json.dumps(summary, indent=2) + "\n")
         metadata["imitation"] = {key: value for key, value in summary.items() if key != "epochs"}
         initial_weights = network.state_dict()
+        # The cloned policy alone, evaluable like any checkpoint (controller.checkpoint=...).
+        save_checkpoint(run_dir / IMITATION_CHECKPOINT, {
+            "task": task.name, "kind": settings.kind, "network": network_config.to_dict(),
+            "vocabulary": list(default_vocabulary().words), "model": initial_weights, "metadata": metadata,
+        })
     return train(network_config, default_vocabulary(), settings.a3c, factory, run_dir,
                  task=task.name, kind=settings.kind, resume_from=resume_from, logger=logger, metadata=metadata,
                  initial_weights=initial_weights)

@@ -1,8 +1,9 @@
-"""`mode=train`'s settings: conf/learning/*.yaml read into the typed sections, bad values
-failing in one line before any training starts."""
+"""`mode=train`: conf/learning/*.yaml read into the typed sections, bad values failing in
+one line before any training starts, and a warm-started run end to end in a real room."""
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 
@@ -55,3 +56,21 @@ def test_a_bad_training_override_stops_the_command_before_it_trains(tmp_path):
     assert result.returncode == 2
     assert result.stderr.strip().splitlines() == ["hiprl: error: imitation.epochs=0: must be at least 1"]
     assert not (tmp_path / "checkpoint.pt").exists()
+
+
+def test_a_warm_started_run_clones_then_trains_and_keeps_the_cloned_policy(tmp_path):
+    from hiprl.learning.checkpoint import load_checkpoint
+    from hiprl.learning.policy import load_policy
+
+    command = [sys.executable, "-m", "hiprl", "mode=train", "task=vsp", "controller=hiprl", "simulator.width=32",
+               "simulator.height=32", "+mode.imitation.episodes=2", "+mode.imitation.epochs=1",
+               "+mode.a3c.total_steps=3", "+mode.a3c.workers=1", "+mode.a3c.progress=false",
+               f"hydra.run.dir={tmp_path}"]
+    result = subprocess.run(command, check=False, capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr
+    summary = json.loads((tmp_path / "imitation.json").read_text())
+    assert summary["episodes"] == 2 and summary["hierarchical_steps"] >= 4  # at least scanner, planner, stopper...
+    assert [epoch["epoch"] for epoch in summary["epochs"]] == [1]
+    assert load_policy(tmp_path / "imitation.pt", task="vsp", kind="hiprl").actions == DIRECT_CONTROLLERS
+    trained = load_checkpoint(tmp_path, task="vsp", kind="hiprl")
+    assert int(trained["counters"][0]) >= 3 and trained["metadata"]["imitation"]["episodes"] == 2
