@@ -155,17 +155,23 @@ class LossTerms:
     answer: torch.Tensor | None  # only when the rollout ended an IQA episode
 
 
+def discounted_returns(rewards: list[float], discount: float, bootstrap: float = 0.0) -> list[float]:
+    """G_t = r_t + discount * G_{t+1} for each step, with G after the last step = `bootstrap`."""
+    returns, running = [], bootstrap
+    for reward in reversed(rewards):
+        running = reward + discount * running
+        returns.append(running)
+    return returns[::-1]
+
+
 def rollout_loss(steps: list[RolloutStep], bootstrap: float, true_answer: int | None,
                  config: A3CConfig) -> LossTerms:
     """A3C's loss over one rollout with n-step returns bootstrapped from `bootstrap`
     (0 when the episode ended). `true_answer` is given only when the rollout ended the
     episode: the answer head learns from the episode's last state and no other."""
-    returns, running = [], bootstrap
-    for step in reversed(steps):
-        running = step.reward + config.discount * running
-        returns.append(running)
+    returns = discounted_returns([step.reward for step in steps], config.discount, bootstrap)
     values = torch.stack([step.value for step in steps])
-    advantages = torch.tensor(returns[::-1], device=values.device) - values
+    advantages = torch.tensor(returns, device=values.device) - values
     policy = -(torch.stack([step.log_prob for step in steps]) * advantages.detach()).sum()
     value = 0.5 * advantages.pow(2).sum()
     entropy = torch.stack([step.entropy for step in steps]).sum()

@@ -26,6 +26,7 @@ import torch
 from torch.nn import functional as F
 
 from hiprl.errors import ConfigError
+from hiprl.learning.a3c import discounted_returns
 from hiprl.learning.environment import EnvironmentFactory, EpisodeJudgement, MetaObservation
 from hiprl.learning.network import ANSWERS, MetaControllerNetwork, answer_loss, observation_inputs
 from hiprl.learning.policy import Decision, DecisionMaker
@@ -80,11 +81,7 @@ class Demonstration:
     outcome: EpisodeJudgement
 
     def returns(self, discount: float) -> list[float]:
-        running, out = 0.0, []
-        for reward in reversed(self.rewards):
-            running = reward + discount * running
-            out.append(running)
-        return out[::-1]
+        return discounted_returns(self.rewards, discount)
 
 
 def demonstrate(env: Any, teacher: DecisionMaker, episode: Any) -> Demonstration:
