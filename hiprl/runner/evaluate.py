@@ -111,6 +111,7 @@ class EpisodeWorker:
         return {
             **row,
             "status": outcome.status,
+            "controllers": [entry["controller"] for entry in outcome.trace],  # what ran, in order
             "reference_success": known["reference_success"],
             "baseline_success": known["baseline_success"],
             "seconds": round(time.perf_counter() - started, 3),

@@ -34,7 +34,7 @@ def test_run_writes_metrics_and_episodes(tmp_path: Path, task: str, score: str, 
     assert len(episodes) == 2
     for episode in episodes:
         assert episode["scene"] in {f"FloorPlan{i}" for i in range(1, 6)}
-        for key in ("seed", text, "answer", "truth", "success", "length", "shortest_path_length"):
+        for key in ("seed", text, "answer", "truth", "success", "length", "shortest_path_length", "controllers"):
             assert key in episode, key
     assert metrics["episode_length"] == sum(e["length"] for e in episodes) / 2
 
