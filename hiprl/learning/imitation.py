@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 import torch
 from torch.nn import functional as F
+from tqdm import tqdm
 
 from hiprl.errors import ConfigError
 from hiprl.learning.a3c import discounted_returns
@@ -120,31 +121,43 @@ class ImitationConfig:
 
 
 Teacher = Callable[[Any], DecisionMaker]  # builds the teacher bound to one environment
+_demonstrator: dict[str, Any] = {}  # this process's factory, environment and teacher
 
 
-def _demonstrations_of_worker(factory: EnvironmentFactory, teacher_for: Teacher, worker: int, workers: int,
-                              count: int) -> list[Demonstration]:
-    env = factory.make_env(worker)
-    teacher = teacher_for(env)
-    # Worker w demonstrates the episodes w, w + workers, ... of the factory's worker 0.
-    return [demonstrate(env, teacher, factory.episode(0, index)) for index in range(worker, count, workers)]
+def _start_demonstrator(factory: EnvironmentFactory, teacher_for: Teacher) -> None:
+    env = factory.make_env(0)
+    _demonstrator.update(factory=factory, env=env, teacher=teacher_for(env))
 
 
-def collect_demonstrations(factory: EnvironmentFactory, teacher_for: Teacher, count: int,
-                           workers: int = 1) -> list[Demonstration]:
-    """The teacher's demonstrations of the factory's first `count` episodes (worker 0's), made in
-    `workers` processes (everything must pickle); the result is the same for any number of workers."""
-    if workers == 1:
-        return _demonstrations_of_worker(factory, teacher_for, 0, 1, count)
-    import torch.multiprocessing as mp
+def _demonstrate(index: int) -> Demonstration:
+    state = _demonstrator
+    return demonstrate(state["env"], state["teacher"], state["factory"].episode(0, index))
 
-    with mp.get_context("spawn").Pool(workers) as pool:
-        parts = pool.starmap(_demonstrations_of_worker,
-                             [(factory, teacher_for, w, workers, count) for w in range(workers)])
-    ordered: list[Demonstration] = []
-    for index in range(count):
-        ordered.append(parts[index % workers][index // workers])
-    return ordered
+
+def collect_demonstrations(factory: EnvironmentFactory, teacher_for: Teacher, count: int, workers: int = 1,
+                           progress: bool = False) -> list[Demonstration]:
+    """The teacher's demonstrations of the factory's first `count` episodes (worker 0's), in
+    order, made in `workers` processes (everything must pickle)."""
+    bar = tqdm(total=count, desc="demonstrations", unit="ep", disable=not progress)
+    demonstrations: list[Demonstration] = []
+    try:
+        if workers == 1:
+            _start_demonstrator(factory, teacher_for)
+            for index in range(count):
+                demonstrations.append(_demonstrate(index))
+                bar.update()
+        else:
+            import torch.multiprocessing as mp
+
+            with mp.get_context("spawn").Pool(workers, initializer=_start_demonstrator,
+                                               initargs=(factory, teacher_for)) as pool:
+                for demonstration in pool.imap(_demonstrate, range(count)):
+                    demonstrations.append(demonstration)
+                    bar.update()
+    finally:
+        _demonstrator.clear()
+        bar.close()
+    return demonstrations
 
 
 def clone(network: MetaControllerNetwork, vocabulary: Vocabulary, demonstrations: list[Demonstration],
@@ -210,10 +223,11 @@ def imitation_summary(demonstrations: list[Demonstration], history: list[dict[st
 
 
 def warm_start(network: MetaControllerNetwork, vocabulary: Vocabulary, factory: EnvironmentFactory,
-               config: ImitationConfig, discount: float, workers: int, seed: int) -> dict[str, Any]:
+               config: ImitationConfig, discount: float, workers: int, seed: int,
+               progress: bool = False) -> dict[str, Any]:
     """Collect the scripted demonstrations and clone them into `network`; returns the summary."""
     started = time.perf_counter()
     teacher_for = functools.partial(ScriptedMetaController, rounds=config.rounds)
-    demonstrations = collect_demonstrations(factory, teacher_for, config.episodes, workers)
+    demonstrations = collect_demonstrations(factory, teacher_for, config.episodes, workers, progress)
     history = clone(network, vocabulary, demonstrations, config, discount, seed)
     return imitation_summary(demonstrations, history, time.perf_counter() - started)

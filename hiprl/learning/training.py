@@ -150,7 +150,7 @@ def train_controller(settings: TrainingSettings, task: Any, make_simulator: Call
         torch.manual_seed(settings.a3c.seed)
         network = MetaControllerNetwork(network_config)
         summary = warm_start(network, default_vocabulary(), factory, settings.imitation, settings.a3c.discount,
-                             settings.a3c.workers, settings.a3c.seed)
+                             settings.a3c.workers, settings.a3c.seed, progress=settings.a3c.progress)
         (run_dir / IMITATION_SUMMARY).parent.mkdir(parents=True, exist_ok=True)
         (run_dir / IMITATION_SUMMARY).write_text(json.dumps(summary, indent=2) + "\n")
         metadata["imitation"] = {key: value for key, value in summary.items() if key != "epochs"}
