@@ -34,9 +34,15 @@ def _run_dir(task: str, agent: str) -> Path:
 
 def comparison_table(task: str) -> str:
     score = "accuracy" if task == "iqa" else "success"
-    baseline = {(e["scene"], e["seed"]): e["success"] for e in _rows(_run_dir(task, "planner_only") / "episodes.jsonl")}
-    lines = [f"| {task.upper()} agent | episodes | {score} (± 95% CI) | length | SPL | SSPL | "
-             "wins / losses vs Planner Only |", "|---|---|---|---|---|---|---|"]
+    text = "question" if task == "iqa" else "task"
+
+    def key(e: dict) -> tuple:
+        return e["scene"], e["seed"], e[text]
+
+    baseline = {key(e): e["success"] for e in _rows(_run_dir(task, "planner_only") / "episodes.jsonl")}
+    header = (f"| {task.upper()} agent | episodes | {score} (± 95% CI) | length | SPL | SSPL | "
+              "wins / losses vs Planner Only |")
+    lines = [header, "|---|---|---|---|---|---|---|"]
     for agent, name in AGENTS.items():
         run = _run_dir(task, agent)
         if not (run / "metrics.json").is_file():
@@ -45,7 +51,7 @@ def comparison_table(task: str) -> str:
         episodes = _rows(run / "episodes.jsonl")
         p, n = metrics[score], metrics["episodes"]
         half = 1.96 * math.sqrt(p * (1 - p) / n)
-        paired = [(e["success"], baseline[(e["scene"], e["seed"])]) for e in episodes if (e["scene"], e["seed"]) in baseline]
+        paired = [(e["success"], baseline[key(e)]) for e in episodes if key(e) in baseline]
         wins = sum(mine and not theirs for mine, theirs in paired)
         losses = sum(theirs and not mine for mine, theirs in paired)
         versus = "-" if agent == "planner_only" else f"{wins} / {losses}"
