@@ -5,17 +5,17 @@
 a3c:
   total_steps: 120000      # hierarchical steps (the paper converges within 120,000)
   workers: 2               # processes, one per CPU core; 1 trains in the main process
-  rollout_steps: 8         # n of the n-step returns
+  rollout_steps: 20        # n of the n-step returns
   discount: 0.99
-  learning_rate: 1.0e-4
+  learning_rate: 3.0e-4    # 1e-3 collapses to stopping at once; 1e-4 stays near uniform for thousands of steps
   adam_betas: [0.9, 0.999]
   adam_eps: 1.0e-8
-  entropy_coef: 0.01
+  entropy_coef: 0.05       # keeps the policy exploring past the stop-at-once optimum
   value_coef: 0.5
   answer_coef: 1.0         # the answer head's cross entropy, on each episode's last state (IQA)
   max_grad_norm: 40.0
   time_limit_s: null       # seconds of this run's wall time after which it stops with a checkpoint
-  checkpoint_every: 200    # hierarchical steps between checkpoints
+  checkpoint_every: 250    # hierarchical steps between checkpoints
   log_every: 20            # episodes per learning-curve row
   seed: 0
   device: cpu              # cpu, cuda or auto
@@ -41,7 +41,7 @@ environment:
     rewards:
       success: 1.0
       failure: -1.0
-      time_penalty: 0.02   # per hierarchical step
+      time_penalty: 0.01   # per hierarchical step
 imitation:
   episodes: 0              # scripted demonstrations cloned before A3C (e.g. 300); 0: A3C from scratch
   rounds: 3                # Explorer-Scanner-Planner rounds of the scripted sequence
