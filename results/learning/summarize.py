@@ -20,6 +20,7 @@ AGENTS = {  # directory name -> what the table calls it
     "planner_only": "Planner Only",
     "scripted": "Scripted hierarchy (no learning)",
     "hiprl_scratch": "HIP-RL, A3C from scratch",
+    "hiprl_clone": "HIP-RL, imitation warm start alone (0 A3C steps)",
     "hiprl_warm": "HIP-RL, imitation warm start + A3C",
 }
 
