@@ -1,9 +1,11 @@
-"""The learned parts of HIP-RL: the Meta-Controller network, its environments, A3C training,
-checkpoints and the evaluation policy (and the Language Only model)."""
+"""The learned parts of HIP-RL: the Meta-Controller network, its environments, A3C training
+(with an optional imitation warm start from the scripted Meta-Controller), checkpoints and
+the evaluation policy (and the Language Only model)."""
 
 from hiprl.learning.a3c import A3CConfig, TrainingResult, train
 from hiprl.learning.checkpoint import CheckpointError, load_checkpoint
 from hiprl.learning.environment import EpisodeJudgement, LearningEnv, MetaObservation, RewardConfig
+from hiprl.learning.imitation import ImitationConfig, ScriptedMetaController
 from hiprl.learning.network import ANSWERS, MetaControllerNetwork, NetworkConfig
 from hiprl.learning.policy import Decision, Policy, load_policy, run_episode
 from hiprl.learning.vocabulary import Vocabulary, default_vocabulary
@@ -14,12 +16,14 @@ __all__ = [
     "CheckpointError",
     "Decision",
     "EpisodeJudgement",
+    "ImitationConfig",
     "LearningEnv",
     "MetaControllerNetwork",
     "MetaObservation",
     "NetworkConfig",
     "Policy",
     "RewardConfig",
+    "ScriptedMetaController",
     "TrainingResult",
     "Vocabulary",
     "default_vocabulary",

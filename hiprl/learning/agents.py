@@ -16,6 +16,7 @@ from typing import Any
 
 from hiprl.controllers.agents import EpisodeOutcome
 from hiprl.controllers.navigator import NavigationConfig
+from hiprl.errors import ConfigError
 from hiprl.learning.environment import RewardConfig
 from hiprl.learning.hierarchical_env import DIRECT_CONTROLLERS, HierarchicalConfig, HierarchicalEnv
 from hiprl.learning.imitation import ScriptedMetaController
@@ -130,6 +131,8 @@ class ScriptedHierarchyAgent:
     replan_every_step: bool = False
 
     def __post_init__(self) -> None:
+        if self.rounds < 0:
+            raise ConfigError(f"controller.rounds={self.rounds}: the scripted sequence needs zero or more rounds")
         if isinstance(self.planner, str):
             self.planner = get_planner(self.planner)
         episode = EpisodeConfig(max_steps=self.max_steps, merge_iou=self.merge_iou,

@@ -8,11 +8,13 @@ import sys
 import pytest
 
 from hiprl.errors import HiprlError
+from hiprl.resources import CONF_DIR
 from hiprl.runner.app import check_command_line
 
 
 def run_hiprl(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "hiprl", *args], capture_output=True, text=True, timeout=120)
+    command = [sys.executable, "-m", "hiprl", *args]
+    return subprocess.run(command, check=False, capture_output=True, text=True, timeout=120)
 
 
 @pytest.mark.parametrize(
@@ -56,3 +58,15 @@ def test_cfg_job_prints_composed_config() -> None:
     assert result.returncode == 0, result.stderr
     assert "seed: 7" in result.stdout
     assert "split: unseen" in result.stdout
+
+
+@pytest.mark.parametrize("controller", sorted(p.stem for p in (CONF_DIR / "controller").glob("*.yaml")))
+def test_every_controller_option_validates(controller: str) -> None:
+    check_command_line([f"controller={controller}", "task=iqa"])
+
+
+def test_a_scripted_controller_typo_fails_before_running() -> None:
+    with pytest.raises(HiprlError, match="controller.rounds"):
+        check_command_line(["controller=scripted", "controller.rounds=two"])
+    with pytest.raises(HiprlError, match="controller.round"):
+        check_command_line(["controller=scripted", "controller.round=2"])
