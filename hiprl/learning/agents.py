@@ -44,9 +44,10 @@ def agent_outcome(env: Any, judgement: Any, started: float) -> EpisodeOutcome:
 
 
 @dataclass
-class _LearnedAgent:
-    checkpoint: str | None = None  # None: the checkpoint shipped for the task
-    task: str | None = None  # "iqa" or "vsp": load (and check) the checkpoint when built
+class _KitchenEpisodeAgent:
+    """What every agent here sets up the same way: the components and budgets of a kitchen
+    episode in a learning environment."""
+
     perception: Detector = field(default_factory=GroundTruthDetector)
     navigation: NavigationConfig = field(default_factory=NavigationConfig)
     planner: Planner | str = "fast_downward"
@@ -55,12 +56,26 @@ class _LearnedAgent:
     planner_timeout: float = 10.0
     merge_iou: float = 0.3
     replan_every_step: bool = False
-    greedy: bool = False  # False: actions sampled from the policy, seeded by the episode (reproducible)
-    kind = ""
 
     def __post_init__(self) -> None:
         if isinstance(self.planner, str):
             self.planner = get_planner(self.planner)
+
+    def episode_config(self) -> EpisodeConfig:
+        return EpisodeConfig(max_steps=self.max_steps, image_size=self.image_size, rewards=RewardConfig(),
+                             merge_iou=self.merge_iou, planner_timeout=self.planner_timeout,
+                             replan_every_step=self.replan_every_step)
+
+
+@dataclass
+class _LearnedAgent(_KitchenEpisodeAgent):
+    checkpoint: str | None = None  # None: the checkpoint shipped for the task
+    task: str | None = None  # "iqa" or "vsp": load (and check) the checkpoint when built
+    greedy: bool = False  # False: actions sampled from the policy, seeded by the episode (reproducible)
+    kind = ""
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
         self._policies: dict[str, Policy] = {}
         if self.task is not None:
             self.policy(self.task)
@@ -70,11 +85,6 @@ class _LearnedAgent:
             path = self.checkpoint or shipped_checkpoint(self.kind, task)
             self._policies[task] = load_policy(path, task=task, kind=self.kind, greedy=self.greedy)
         return self._policies[task]
-
-    def episode_config(self) -> EpisodeConfig:
-        return EpisodeConfig(max_steps=self.max_steps, image_size=self.image_size, rewards=RewardConfig(),
-                             merge_iou=self.merge_iou, planner_timeout=self.planner_timeout,
-                             replan_every_step=self.replan_every_step)
 
     def environment(self, sim: Any, policy: Policy) -> Any:
         raise NotImplementedError
@@ -113,32 +123,23 @@ class LearningOnlyAgent(_LearnedAgent):
 
 
 @dataclass
-class ScriptedHierarchyAgent:
+class ScriptedHierarchyAgent(_KitchenEpisodeAgent):
     """The hierarchy under a fixed Meta-Controller (Scanner, Planner, then Explorer-Scanner-Planner
     rounds until the Planner reaches its goal, then the Stopper with the rule-based Answerer's
     reading): what HIP-RL's direct controllers achieve with no learning, and the teacher of
     its imitation warm start."""
 
-    perception: Detector = field(default_factory=GroundTruthDetector)
-    navigation: NavigationConfig = field(default_factory=NavigationConfig)
-    planner: Planner | str = "fast_downward"
     rounds: int = 3
     controllers: tuple[str, ...] = DIRECT_CONTROLLERS
-    max_steps: int = 1000
     max_hierarchical_steps: int = 40
-    planner_timeout: float = 10.0
-    merge_iou: float = 0.3
-    replan_every_step: bool = False
 
     def __post_init__(self) -> None:
         if self.rounds < 0:
             raise ConfigError(f"controller.rounds={self.rounds}: the scripted sequence needs zero or more rounds")
-        if isinstance(self.planner, str):
-            self.planner = get_planner(self.planner)
-        episode = EpisodeConfig(max_steps=self.max_steps, merge_iou=self.merge_iou,
-                                planner_timeout=self.planner_timeout, replan_every_step=self.replan_every_step)
+        super().__post_init__()
         self.config = HierarchicalConfig(controllers=tuple(self.controllers),
-                                         max_hierarchical_steps=self.max_hierarchical_steps, episode=episode)
+                                         max_hierarchical_steps=self.max_hierarchical_steps,
+                                         episode=self.episode_config())
 
     def run_episode(self, sim: Any, task: Any, episode: Any) -> EpisodeOutcome:
         started = time.perf_counter()

@@ -143,24 +143,25 @@ def train_controller(settings: TrainingSettings, task: Any, make_simulator: Call
     metadata = {"settings": json.loads(json.dumps(dataclasses.asdict(settings), default=str)),
                 "navigation": navigation.mode, "perception": type(perception).__name__}
     network_config = settings.network_config(task.name)
+    vocabulary = default_vocabulary()
     run_dir = Path(run_dir)
     fresh = resume_from is None and not (run_dir / CHECKPOINT_NAME).is_file()
     initial_weights = None
     if fresh and settings.imitation.episodes > 0:
         torch.manual_seed(settings.a3c.seed)
         network = MetaControllerNetwork(network_config)
-        summary = warm_start(network, default_vocabulary(), factory, settings.imitation, settings.a3c.discount,
+        summary = warm_start(network, vocabulary, factory, settings.imitation, settings.a3c.discount,
                              settings.a3c.workers, settings.a3c.seed, progress=settings.a3c.progress)
-        (run_dir / IMITATION_SUMMARY).parent.mkdir(parents=True, exist_ok=True)
+        run_dir.mkdir(parents=True, exist_ok=True)
         (run_dir / IMITATION_SUMMARY).write_text(json.dumps(summary, indent=2) + "\n")
         metadata["imitation"] = {key: value for key, value in summary.items() if key != "epochs"}
         initial_weights = network.state_dict()
         # The cloned policy alone, evaluable like any checkpoint (controller.checkpoint=...).
         save_checkpoint(run_dir / IMITATION_CHECKPOINT, {
             "task": task.name, "kind": settings.kind, "network": network_config.to_dict(),
-            "vocabulary": list(default_vocabulary().words), "model": initial_weights, "metadata": metadata,
+            "vocabulary": list(vocabulary.words), "model": initial_weights, "metadata": metadata,
         })
-    return train(network_config, default_vocabulary(), settings.a3c, factory, run_dir,
+    return train(network_config, vocabulary, settings.a3c, factory, run_dir,
                  task=task.name, kind=settings.kind, resume_from=resume_from, logger=logger, metadata=metadata,
                  initial_weights=initial_weights)
 

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from hiprl.learning.environment import EpisodeJudgement, MetaObservation, RewardConfig
+from hiprl.learning.policy import Decision
 
 IMAGE_SIZE = 16
 
@@ -75,8 +76,6 @@ class BanditTeacher:
     def reset(self) -> None:
         pass
 
-    def act(self, observation: MetaObservation):
-        from hiprl.learning.policy import Decision
-
+    def act(self, observation: MetaObservation) -> Decision:
         action = int(self.env.correct[self.env.steps])
         return Decision(action, BanditEnv.actions[action], None, None)
