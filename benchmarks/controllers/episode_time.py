@@ -30,7 +30,7 @@ PLANNERS = {
     # conf/planner/fast_downward.yaml: anytime search, 2 s budget a call
     "anytime": lambda: FastDownwardPlanner(),
     # greedy search to the first plan
-    "greedy": lambda: FastDownwardPlanner(search="lazy_greedy([ff()], preferred=[ff()])", search_time=None),
+    "greedy": lambda: FastDownwardPlanner(search="lazy_greedy([ff()], preferred=[ff()])"),
 }
 CONFIGURATIONS = {
     "planner_only/gt": lambda planner: PlannerOnlyAgent(planner=planner, navigation=NavigationConfig(mode="gt")),

@@ -15,7 +15,7 @@ from hiprl.tasks.vsp import VSPEpisode
 SCENE = "FloorPlan1"
 # Greedy search, run to its first plan: the default planner's anytime budget buys shorter plans
 # at seconds a call, which these tests of behaviour do not need.
-FAST = FastDownwardPlanner(search="lazy_greedy([ff()], preferred=[ff()])", search_time=None)
+FAST = FastDownwardPlanner(search="lazy_greedy([ff()], preferred=[ff()])")
 
 
 

@@ -14,7 +14,7 @@ from hiprl.tasks import IQAEpisode, VSPEpisode, iqa_answer, vsp_success
 SCENE = "FloorPlan14"
 # Greedy search, run to its first plan: the default planner's anytime budget buys shorter plans
 # at seconds a call, which these tests of behaviour do not need.
-FAST = FastDownwardPlanner(search="lazy_greedy([ff()], preferred=[ff()])", search_time=None)
+FAST = FastDownwardPlanner(search="lazy_greedy([ff()], preferred=[ff()])")
 LAYOUT = load_layout(SCENE)
 CLASS = {r.object_id: r.iquad_type for r in LAYOUT.receptacles}
 

@@ -69,10 +69,7 @@ def kitchen_for(receptacles: int, goal: str, object_type: str, **_):
 def test_fast_downward_plans_are_valid(domain_text, tmp_path, receptacles, goal_index):
     goal, bindings = GOALS[goal_index]
     problem = write_problem(kitchen_for(receptacles, goal, **bindings), goal, **bindings)
-    # The default anytime budget on the largest kitchen (its VSP plan is short to validate),
-    # a shorter one elsewhere to keep the suite quick.
-    budget = {} if receptacles == 45 else dict(search_time=0.5)
-    result = solve(domain_text, problem, timeout=60, **budget)
+    result = solve(domain_text, problem, timeout=60)
     assert result.status is PlanStatus.SOLVED, result.message
     assert validate(domain_text, problem, result.actions, tmp_path) == result.cost
 

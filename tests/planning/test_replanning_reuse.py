@@ -10,15 +10,12 @@ from conftest import validate
 from hiprl.planning import FastDownwardPlanner, ObjectState, PlanStatus, build_problem
 from hiprl.planning.examples import example_state, execute
 
-QUICK = dict(search_time=0.5)
-
-
 def test_replanning_along_the_plan_stays_valid(domain_text, tmp_path):
     state = example_state(8, seed=5)
     table = next(r for r in state.receptacles if r.receptacle_class == "TableTop")
     state = replace(state, objects=(ObjectState("Apple|1", "Apple", receptacle=table.id),))
     goal = ("vsp", dict(object_type="Apple", receptacle_type="Fridge"))
-    planner = FastDownwardPlanner(**QUICK)
+    planner = FastDownwardPlanner()
     reused = 0
     for step in range(8):
         problem = build_problem(state, goal[0], **goal[1])
@@ -31,7 +28,6 @@ def test_replanning_along_the_plan_stays_valid(domain_text, tmp_path):
         state = execute(state, problem.resolve(result.plan[0]))
     planner.close()
     assert reused >= 3  # the rest of the plan was returned along the way
-
 
 def test_a_state_the_translation_cannot_express_is_translated_afresh(domain_text, tmp_path):
     base = example_state(8, seed=6)
@@ -46,7 +42,7 @@ def test_a_state_the_translation_cannot_express_is_translated_afresh(domain_text
         base,
         receptacles=tuple(replace(r, opened=r in cabinets, checked=r in cabinets) for r in base.receptacles),
     )
-    planner = FastDownwardPlanner(**QUICK)
+    planner = FastDownwardPlanner()
     for index, state in enumerate([checked, unchecked, two_open, checked]):
         problem = build_problem(state, "iqa_counting", object_type="Mug")
         result = planner.solve(domain_text, problem.text)
@@ -54,11 +50,10 @@ def test_a_state_the_translation_cannot_express_is_translated_afresh(domain_text
         assert validate(domain_text, problem.text, result.actions, tmp_path / str(index)) == result.cost
     planner.close()
 
-
 def test_goal_already_true_then_not_is_not_served_from_a_trivial_translation(domain_text):
     state = example_state(6, seed=7)
     done = replace(state, receptacles=tuple(replace(r, checked=True) for r in state.receptacles))
-    planner = FastDownwardPlanner(**QUICK)
+    planner = FastDownwardPlanner()
     assert (
         planner.solve(domain_text, build_problem(done, "iqa_counting", object_type="Mug").text).status
         is PlanStatus.GOAL_ALREADY_TRUE

@@ -16,7 +16,7 @@ import signal
 import subprocess
 import time
 from abc import ABC, abstractmethod
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -31,7 +31,6 @@ class ProcessOutcome:
     output: str  # stdout and stderr together
     timed_out: bool = False
     start_error: str = ""
-    stopped: bool = False  # stopped at its budget, having produced what was asked
     irrelevant: frozenset[str] = frozenset()  # translator only: facts it dropped as irrelevant to the goal
 
 
@@ -54,15 +53,11 @@ def run_process(
     memory_limit_mb: int | None = None,
     cwd: str | None = None,
     stdin_path: str | None = None,
-    stop_after: float | None = None,
-    done: Callable[[], bool] | None = None,
 ) -> ProcessOutcome:
     """Run `command`, killing its whole process group if it outlives `timeout` seconds.
 
-    An anytime planner gets a budget: after `stop_after` seconds it is stopped
-    as soon as `done()` says it has produced something usable (a plan), and
-    only runs on to `timeout` while it has not.
-    """
+    The timeout is a failure only: what a process that ran out of time wrote is
+    never used, so that no clock decides what comes back."""
 
     stdin = open(stdin_path, "rb") if stdin_path else subprocess.DEVNULL
     try:
@@ -79,25 +74,7 @@ def run_process(
     finally:
         if stdin_path:
             stdin.close()
-    started = time.perf_counter()
     try:
-        if stop_after is not None and done is not None and stop_after < timeout:
-            try:
-                output, _ = process.communicate(timeout=max(stop_after, 0.001))
-                return ProcessOutcome(process.returncode, output.decode(errors="replace"))
-            except subprocess.TimeoutExpired:
-                while not done():
-                    left = timeout - (time.perf_counter() - started)
-                    if left <= 0:
-                        raise
-                    try:
-                        output, _ = process.communicate(timeout=min(left, 0.01))
-                        return ProcessOutcome(process.returncode, output.decode(errors="replace"))
-                    except subprocess.TimeoutExpired:
-                        continue
-                kill_group(process)
-                output, _ = process.communicate()
-                return ProcessOutcome(None, output.decode(errors="replace"), stopped=True)
         output, _ = process.communicate(timeout=max(timeout, 0.001))
         return ProcessOutcome(process.returncode, output.decode(errors="replace"))
     except subprocess.TimeoutExpired:

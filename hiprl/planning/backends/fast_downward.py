@@ -1,12 +1,17 @@
 """Fast Downward, from the compiled binaries inside the up-fast-downward wheel.
 
 A call is the translator (Python, `fast_downward.translate`) writing the SAS
-task, then the `downward` search binary reading it. The search configuration
-is Fast Downward's own option string, so any of its searches can be named in
-YAML. With an anytime search (`iterated(...)`) and `search_time`, the search
-is stopped once the budget is spent and it has found a plan; the cheapest of
-the plans it wrote is returned. (Fast Downward's own `max_time` is checked
-only between search steps and overran budgets several times over here.)
+task, then the `downward` search binary reading it, then the plan improver
+(`hiprl.planning.improve`) shortening the route of the plan it found. The
+search configuration is Fast Downward's own option string, so any of its
+searches can be named in YAML.
+
+Deterministic by construction: nothing a clock says decides which plan comes
+back. The search runs to its own end (the default, LAMA's first iteration, ends
+at its first plan), the improver is bounded by a count of plan checks, and a
+call that outlives `timeout` is a failure (status timeout), never "the best
+plan so far". Configurations that would let time choose the plan (Fast
+Downward's own `max_time`) are refused when the planner is made.
 
 Between replans the translation is kept and only its initial state rewritten
 (`reuse_translation`), and the rest of the previous plan is returned when the
@@ -39,24 +44,22 @@ from hiprl.planning.backends.base import (
     run_process,
     start_process,
 )
-from hiprl.planning.backends.sas_reuse import SasTask, fluent_predicates, split_problem
+from hiprl.planning.backends.sas_reuse import ReusableTask, fluent_predicates, split_problem
+from hiprl.planning.improve import DEFAULT_MAX_CHECKS, improve_plan
 from hiprl.planning.result import PlanResult, PlanStatus
+from hiprl.planning.sas import SasTask
 
-#: Anytime: a first plan from lazy greedy FF (quick even at 80 receptacles), then eager greedy
-#: and weighted A* with falling weights guided by FF and landmark-sum heuristics with preferred
-#: operators. On the paper's domain this finds routes far cheaper than lazy greedy FF within the
-#: same budget (benchmarks/planning/README.md).
+#: Fast Downward's `lama-first`: lazy greedy search with FF and landmark-count heuristics and
+#: preferred operators, unit costs, ending at its first plan. The improver then makes its route
+#: cheap; together they beat the old 2 s anytime search on cost (benchmarks/planning/README.md).
 DEFAULT_SEARCH = (
-    "let(hlm,landmark_sum(lm_rhw()),let(hff,ff(),iterated(["
-    "lazy_greedy([hff],preferred=[hff]),"
-    "eager_greedy([hff,hlm],preferred=[hff,hlm]),"
-    "eager_wastar([hff,hlm],preferred=[hff,hlm],w=3),"
-    "eager_wastar([hff,hlm],preferred=[hff,hlm],w=2),"
-    "eager_wastar([hff,hlm],preferred=[hff,hlm],w=1)],repeat_last=true)))"
+    "let(hlm,eval_modify_costs(landmark_sum(lm_factory=lm_reasonable_orders_hps(lm_rhw()),pref=false),"
+    "cost_type=one),let(hff,eval_modify_costs(ff(),cost_type=one),"
+    "lazy_greedy([hff,hlm],preferred=[hff,hlm],cost_type=one,reopen_closed=false)))"
 )
-DEFAULT_SEARCH_TIME = 2.0
-#: The quick, far-from-cheapest search: one lazy greedy run with FF.
+#: The quick search the baselines in benchmarks compare against: one lazy greedy run with FF.
 GREEDY_SEARCH = "lazy_greedy([ff()], preferred=[ff()])"
+_TIME_OPTION = re.compile(r"\bmax_time\s*=")
 
 # Exit codes of Fast Downward's translator and search (driver/returncodes.py).
 _UNSOLVABLE = {10, 11}
@@ -69,7 +72,7 @@ _CACHED_TRANSLATIONS = 8
 
 @dataclass
 class _Translation:
-    task: SasTask
+    task: ReusableTask
     plan: tuple[str, ...] = ()  # the last plan found for this task ...
     plan_state: list[int] | None = None  # ... from this state
     plan_cost: float = 0.0
@@ -89,7 +92,7 @@ class FastDownwardPlanner(Planner):
         search: str = DEFAULT_SEARCH,
         timeout: float = 30.0,
         memory_limit_mb: int | None = 4096,
-        search_time: float | None = DEFAULT_SEARCH_TIME,
+        improve_checks: int = DEFAULT_MAX_CHECKS,
         reuse_translation: bool = True,
         reuse_plan: bool = True,
         translator: str = "worker",
@@ -97,10 +100,15 @@ class FastDownwardPlanner(Planner):
         binary: str | None = None,
     ):
         super().__init__(timeout=timeout, memory_limit_mb=memory_limit_mb)
-        if search_time is not None and search_time <= 0:
-            raise ValueError(f"search_time must be positive, got {search_time}")
+        if _TIME_OPTION.search(search):
+            raise ValueError(
+                "fast_downward search must not set max_time: a time limit would let machine load "
+                "choose the plan (the planner's timeout already ends a call that runs too long)"
+            )
+        if improve_checks < 0:
+            raise ValueError(f"improve_checks must be >= 0, got {improve_checks}")
         self.search = search
-        self.search_time = search_time
+        self.improve_checks = improve_checks
         self.reuse_translation = reuse_translation
         self.reuse_plan = reuse_plan
         if translator not in ("worker", "process"):
@@ -141,7 +149,7 @@ class FastDownwardPlanner(Planner):
                 failure, irrelevant = self._translate(domain, problem, work_dir, deadline)
                 if failure:
                     return failure
-                task = SasTask((work_dir / "output.sas").read_text(), atoms, irrelevant)
+                task = ReusableTask((work_dir / "output.sas").read_text(), atoms, irrelevant)
                 if task.trivial:  # simplified away using this initial state: says nothing about others
                     return self.search_sas(work_dir, deadline)
                 translation = _Translation(task)
@@ -153,7 +161,7 @@ class FastDownwardPlanner(Planner):
                 if reused:
                     return reused
                 (work_dir / "output.sas").write_text(translation.task.text(state))
-            result = self.search_sas(work_dir, deadline)
+            result = self.search_sas(work_dir, deadline, translation.task.sas, state)
             if result.status is PlanStatus.SOLVED:
                 translation.plan, translation.plan_state = result.actions, state
                 translation.plan_cost = result.cost
@@ -230,25 +238,34 @@ class FastDownwardPlanner(Planner):
         while len(self._translations) > _CACHED_TRANSLATIONS:
             self._translations.popitem(last=False)
 
-    def search_sas(self, work_dir: Path, deadline: _Deadline) -> PlanResult:
-        """Run the search on work_dir/output.sas and read the plans it writes."""
+    def search_sas(
+        self, work_dir: Path, deadline: _Deadline, sas: SasTask | None = None, state: list[int] | None = None
+    ) -> PlanResult:
+        """Run the search on work_dir/output.sas, then improve the cheapest plan it wrote on the
+        SAS task (`sas` from `state`; by default parsed from the file, from its initial state)."""
         searched = run_process(
             [str(self.binary), "--search", self.search, "--internal-plan-file", "sas_plan"],
             timeout=deadline.left(),
             memory_limit_mb=self.memory_limit_mb,
             cwd=str(work_dir),
             stdin_path=str(work_dir / "output.sas"),
-            stop_after=self.search_time,
-            done=lambda: bool(_read_plans(work_dir)),
         )
-        plans = _read_plans(work_dir)
-        if plans:
-            actions, cost = min(plans, key=lambda plan: plan[1])
-            return PlanResult(PlanStatus.SOLVED, actions=actions, cost=cost)
         failure = _failure("search", searched, deadline.total)
-        return failure or PlanResult(
-            PlanStatus.ERROR, message=f"search ended without a plan: {last_line(searched.output)}"
-        )
+        if failure:
+            return failure
+        plans = _read_plans(work_dir)
+        if not plans:
+            return PlanResult(
+                PlanStatus.ERROR, message=f"search ended without a plan: {last_line(searched.output)}"
+            )
+        actions, cost = min(plans, key=lambda plan: plan[1])
+        if self.improve_checks and actions:
+            improved = improve_plan(
+                sas or SasTask((work_dir / "output.sas").read_text()), actions, self.improve_checks, state
+            )
+            if improved is not None and improved[1] <= cost:
+                actions, cost = improved
+        return PlanResult(PlanStatus.SOLVED, actions=actions, cost=cost)
 
 
 _WORKER_SCRIPT = Path(__file__).with_name("translator_worker.py")

@@ -34,8 +34,8 @@ step leads to, the rest of that plan is still valid, with known cost.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
 
+from hiprl.planning.sas import SasTask
 from hiprl.planning.sexpr import SList, parse
 
 _FACT = re.compile(r"\(\s*=\s*\([^()]*\)\s*[^()\s]+\s*\)|\([^()]*\)")
@@ -103,40 +103,19 @@ def split_problem(problem_text: str, fluent: frozenset[str]) -> tuple[str, froze
     return key, frozenset(atoms)
 
 
-@dataclass(frozen=True)
-class SasOperator:
-    effects: tuple[tuple[tuple[tuple[int, int], ...], int, int], ...]  # (conditions, var, new value)
-    cost: int
-
-
-class SasTask:
+class ReusableTask:
     """A translated task, split around its initial state so that the state can be replaced."""
 
     def __init__(self, text: str, translated_atoms: frozenset[str], irrelevant: frozenset[str] = frozenset()):
-        lines = text.split("\n")
-        begin, end = lines.index("begin_state"), lines.index("end_state")
-        self._head = "\n".join(lines[: begin + 1])
-        self._tail = "\n".join(lines[end:])
-        self.init = [int(v) for v in lines[begin + 1 : end]]
-        goal_size = int(lines[lines.index("begin_goal", end) + 1])
-        operator_count = int(lines[lines.index("end_goal", end) + 1])
+        self.sas = SasTask(text)
+        self.init = self.sas.init
         #: The translator simplified the task away (empty goal, or no operator left): that
         #: used the initial state, so such a task must not be reused for another one.
-        self.trivial = goal_size == 0 or operator_count == 0
-        self.value_names: list[list[str]] = []
-        self.derived: list[bool] = []
-        index = 0
-        while index < begin:
-            if lines[index] == "begin_variable":
-                layer, size = int(lines[index + 2]), int(lines[index + 3])
-                self.derived.append(layer >= 0)
-                self.value_names.append(lines[index + 4 : index + 4 + size])
-                index += 4 + size
-            else:
-                index += 1
+        self.trivial = not self.sas.goal or not self.sas.operators
+        self.derived = self.sas.derived
         self._atom_value: dict[str, tuple[int, int]] = {}
         self._default_value: list[int | None] = []
-        for var, names in enumerate(self.value_names):
+        for var, names in enumerate(self.sas.value_names):
             default = None
             for value, name in enumerate(names):
                 if name.startswith("Atom "):
@@ -149,7 +128,6 @@ class SasTask:
         self._constants = translated_atoms - represented - irrelevant
         self._represented = represented
         self._irrelevant = irrelevant  # may take any value: no operator left depends on them
-        self._operators: dict[str, SasOperator] | None = None
 
     def state_for(self, atoms: frozenset[str]) -> list[int] | None:
         """The SAS initial state for these fluent facts, or None when the task cannot express it."""
@@ -175,50 +153,21 @@ class SasTask:
         return state
 
     def text(self, state: list[int]) -> str:
-        return "\n".join([self._head, *map(str, state), self._tail])
+        return self.sas.with_init(state)
 
     def after(self, state: list[int], operator_name: str) -> list[int] | None:
         """The state one operator leads to (derived variables left as they are), or None if unknown."""
-        operator = self.operators.get(operator_name)
+        operator = self.sas.by_name.get(operator_name)
         if operator is None:
             return None
         new = list(state)
-        for conditions, var, value in operator.effects:
-            if any(self.derived[cvar] for cvar, _ in conditions):
+        for effect in operator.effects:
+            if any(self.derived[cvar] for cvar, _ in effect.conditions):
                 return None  # would need the axioms evaluated
-            if all(state[cvar] == cval for cvar, cval in conditions):
-                new[var] = value
+            if all(state[cvar] == cval for cvar, cval in effect.conditions):
+                new[effect.var] = effect.post
         return new
 
     def cost(self, operator_name: str) -> int | None:
-        operator = self.operators.get(operator_name)
+        operator = self.sas.by_name.get(operator_name)
         return operator.cost if operator else None
-
-    @property
-    def operators(self) -> dict[str, SasOperator]:
-        if self._operators is None:
-            self._operators = _parse_operators(self._tail.split("\n"))
-        return self._operators
-
-
-def _parse_operators(lines: list[str]) -> dict[str, SasOperator]:
-    operators = {}
-    index = 0
-    while index < len(lines):
-        if lines[index] != "begin_operator":
-            index += 1
-            continue
-        name = f"({lines[index + 1].strip()})"
-        prevail_count = int(lines[index + 2])
-        index += 3 + prevail_count
-        effects = []
-        for _ in range(int(lines[index])):
-            numbers = [int(n) for n in lines[index + 1].split()]
-            count = numbers[0]
-            conditions = tuple(zip(numbers[1 : 1 + 2 * count : 2], numbers[2 : 2 + 2 * count : 2]))
-            var, _pre, post = numbers[1 + 2 * count :]
-            effects.append((conditions, var, post))
-            index += 1
-        operators[name] = SasOperator(tuple(effects), int(lines[index + 1]))
-        index += 2
-    return operators
