@@ -69,6 +69,7 @@ class EpisodeControllers:
     def __init__(self, sim: Any, episode: Any, detector: Detector, navigation: NavigationConfig,
                  planner: Planner, domain_text: str, max_steps: int, planner_timeout: float,
                  merge_iou: float, replan_every_step: bool, receptacles_known: bool, prune_problem: bool = True):
+        planner.reset()  # nothing an earlier episode planned may change this one's plans
         self.actor = Actor(sim, max_steps)
         self.actor.reset(episode.seed)
         layout = sim.layout

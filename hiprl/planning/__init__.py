@@ -6,11 +6,13 @@
     if result.plan:
         first = problem.resolve(result.plan[0])   # GotoLocation(agent="agent0", start=..., end=...)
 
-`solve` builds a planner for one call. A controller that replans should keep
-one planner (`get_planner(name, **options)`, or the Hydra `planner` group) and
-call its `.solve(domain_text, problem_text)` again and again: the Fast Downward
-backend then reuses its translation and, when the state is the one the last
-plan predicted, the rest of that plan (benchmarks/planning/README.md).
+`solve` keeps one warm backend per planner name and options between calls. A
+controller that replans should keep its own planner (`get_planner(name,
+**options)`, or the Hydra `planner` group) and call its `.solve(domain_text,
+problem_text)` again and again: the Fast Downward backend then reuses its
+translation and, when the state is the one the last plan predicted, the rest of
+that plan (benchmarks/planning/README.md); `.reset()` forgets both, so that
+what one episode planned cannot change the next.
 
 Neither raises for a planner failure: the result's status says what happened
 (solved, goal_already_true, unsolvable, timeout, error with the planner's message).
@@ -56,12 +58,21 @@ def solve(
     timeout: float = DEFAULT_TIMEOUT,
     **options,
 ) -> PlanResult:
-    """Solve with a backend by name; an unknown name or option raises ValueError, nothing else does."""
-    backend = get_planner(planner, **options)
-    try:
-        return backend.solve(domain_text, problem_text, timeout=timeout)
-    finally:
-        backend.close()
+    """Solve with a backend by name; an unknown name or option raises ValueError, nothing else does.
+
+    Backends are kept warm between calls with the same name and options (their translator
+    process, translations and plans), so that a script solving problem after problem pays
+    start-up and grounding once per kind of problem, not per call."""
+    key = f"{planner}:{sorted(options.items())!r}"
+    backend = _WARM_BACKENDS.pop(key, None) or get_planner(planner, **options)
+    _WARM_BACKENDS[key] = backend  # most recently used last
+    while len(_WARM_BACKENDS) > _MAX_WARM_BACKENDS:
+        _WARM_BACKENDS.pop(next(iter(_WARM_BACKENDS))).close()
+    return backend.solve(domain_text, problem_text, timeout=timeout)
+
+
+_WARM_BACKENDS: dict[str, Planner] = {}
+_MAX_WARM_BACKENDS = 4
 
 
 __all__ = [

@@ -80,3 +80,26 @@ def test_unreadable_domain_fails_in_one_line(tmp_path, text, message):
 def test_problem_without_goal_fails_in_one_line():
     with pytest.raises(PddlError, match=r"<problem>:1: problem has no \(:goal \.\.\.\) section"):
         normalise_problem("(define (problem p) (:domain d) (:init))")
+
+
+DUPLICATED_OBJECTS = """(define (problem twice) (:domain tiny)
+  (:objects box - thing box shelf - thing spare)
+  (:init (at box))
+  (:goal (done)))"""
+
+
+def test_an_object_declared_twice_is_declared_once_as_metric_ff_reads_it():
+    text = normalise_problem(DUPLICATED_OBJECTS)
+    assert "(:objects box - thing shelf - thing spare)" in text
+
+
+def test_a_generated_problem_with_a_repeated_object_is_solved():
+    from hiprl.planning import solve
+
+    result = solve(LOOSE_DOMAIN, DUPLICATED_OBJECTS.replace("(done)", "(Done)"))
+    assert result.solved and result.actions == ("(finish box)",), result.message
+
+
+def test_an_object_declared_with_two_types_fails_in_one_line():
+    with pytest.raises(PddlError, match="object box declared as both thing and place"):
+        normalise_problem(DUPLICATED_OBJECTS.replace("box shelf - thing", "box - place shelf - thing"))

@@ -140,6 +140,10 @@ class Planner(ABC):
     def _solve(self, domain: str, problem: str, timeout: float) -> PlanResult:
         """Solve normalised PDDL texts within `timeout` seconds."""
 
+    def reset(self) -> None:
+        """Forget what earlier calls left behind (kept translations, plans), keeping the backend
+        warm: after it, results depend only on the calls that follow. Episodes start with it."""
+
     def close(self) -> None:
         """Release what the backend keeps between calls (worker processes, caches)."""
 

@@ -118,6 +118,9 @@ class FastDownwardPlanner(Planner):
         self._translations: OrderedDict[tuple[str, str], _Translation] = OrderedDict()
         self._worker = _TranslatorWorker(memory_limit_mb) if translator == "worker" else None
 
+    def reset(self) -> None:
+        self._translations.clear()
+
     def close(self) -> None:
         self._translations.clear()
         if self._worker:
