@@ -28,7 +28,7 @@ from hiprl.planning import DOMAIN_PATH, Planner, load_domain
 #: at a detection, cells stood on, the agent's cell.
 EXTRA_CHANNELS: tuple[str, ...] = ("free", "seen", "visited", "agent")
 MAP_CHANNELS = len(OBJECT_MAP_CLASSES) + len(EXTRA_CHANNELS)
-SIMULATORS_KEPT = 5  # rooms whose simulator a training environment keeps built
+SIMULATORS_KEPT = 30  # rooms whose simulator a training environment keeps built: all of a split (rebuilding one cost 0.33 s, most of a step)
 
 
 def answer_index(value: bool | int) -> int:
