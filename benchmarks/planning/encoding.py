@@ -34,7 +34,7 @@ def main() -> None:
             for seed in range(3):
                 state = example_state(receptacles, seed=seed, positions=positions)
                 problem = build_problem(state, "iqa_counting", object_type="Mug").text
-                planner = FastDownwardPlanner(search=GREEDY_SEARCH, search_time=None, reuse_plan=False)
+                planner = FastDownwardPlanner(search=GREEDY_SEARCH, improve_checks=0, reuse_plan=False)
                 times.append(planner.solve(domain, problem).seconds * 1000)
                 warm.append(planner.solve(domain, problem).seconds * 1000)  # translation reused
                 planner.close()

@@ -31,44 +31,18 @@ from hiprl.planning.examples import example_state, execute
 
 HERE = Path(__file__).resolve().parent
 GOAL = ("iqa_counting", {"object_type": "Mug"})  # the hardest goal: every capable receptacle checked
-LAZY_ANYTIME = (
-    "let(h,ff(),iterated([lazy_greedy([h],preferred=[h]),lazy_wastar([h],preferred=[h],w=5),"
-    "lazy_wastar([h],preferred=[h],w=3),lazy_wastar([h],preferred=[h],w=2),"
-    "lazy_wastar([h],preferred=[h],w=1)],repeat_last=true))"
-)
-
 #: name -> (backend, options, replans: False runs the cold call only)
 CONFIGS: dict[str, tuple[str, dict, bool]] = {
     # The starting point: a fresh translator process and one lazy greedy search at every call.
     "fd_greedy_fresh": (
         "fast_downward",
-        dict(
-            search=GREEDY_SEARCH,
-            search_time=None,
-            translator="process",
-            reuse_translation=False,
-            reuse_plan=False,
-        ),
+        dict(search=GREEDY_SEARCH, improve_checks=0, translator="process", reuse_translation=False, reuse_plan=False),
         True,
     ),
-    "fd_greedy_cached": (
-        "fast_downward",
-        dict(search=GREEDY_SEARCH, search_time=None, reuse_plan=False),
-        True,
-    ),
-    "fd_lazy_anytime2s_cached": (
-        "fast_downward",
-        dict(search=LAZY_ANYTIME, search_time=2.0, reuse_plan=False),
-        True,
-    ),
-    "fd_anytime2s_cached": (
-        "fast_downward",
-        dict(search=DEFAULT_SEARCH, search_time=2.0, reuse_plan=False),
-        True,
-    ),
+    "fd_greedy_cached": ("fast_downward", dict(search=GREEDY_SEARCH, improve_checks=0, reuse_plan=False), True),
+    # The default search without the route improver, and the default itself.
+    "fd_lama_first": ("fast_downward", dict(search=DEFAULT_SEARCH, improve_checks=0), True),
     "fd_default": ("fast_downward", {}, True),  # conf/planner/fast_downward.yaml's values
-    # Best-cost reference: the default search with ten times the budget, cold call only.
-    "fd_reference_20s": ("fast_downward", dict(search=DEFAULT_SEARCH, search_time=20.0), False),
     "enhsp_hadd_gbfs": ("enhsp", dict(options="-h hadd -s gbfs"), True),
 }
 ENHSP_MAX_RECEPTACLES = 20  # ENHSP needs tens of seconds a call beyond this
