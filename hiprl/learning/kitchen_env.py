@@ -28,7 +28,9 @@ from hiprl.planning import DOMAIN_PATH, Planner, load_domain
 #: at a detection, cells stood on, the agent's cell.
 EXTRA_CHANNELS: tuple[str, ...] = ("free", "seen", "visited", "agent")
 MAP_CHANNELS = len(OBJECT_MAP_CLASSES) + len(EXTRA_CHANNELS)
-SIMULATORS_KEPT = 30  # rooms whose simulator a training environment keeps built: all of a split (rebuilding one cost 0.33 s, most of a step)
+#: Rooms whose simulator a training environment keeps built: all of a split (rebuilding one costs
+#: 0.33 s, more than a hierarchical step).
+SIMULATORS_KEPT = 30
 
 
 def answer_index(value: bool | int) -> int:

@@ -26,6 +26,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from itertools import pairwise
+from weakref import WeakKeyDictionary
 
 from hiprl.planning.sas import Operator, SasTask
 
@@ -71,10 +72,9 @@ def improve_plan(
 
 
 def route_of(task: SasTask) -> _Route | None:
-    """The task's route variable and its move operators (cached on the task)."""
-    cached = task.__dict__.get("_route", False)
-    if cached is not False:
-        return cached
+    """The task's route variable and its move operators (kept while the task lives)."""
+    if task in _ROUTES:
+        return _ROUTES[task]
     moves: dict[int, dict[tuple[int, int], Operator]] = {}
     for op in task.operators:
         constrained = [e for e in op.effects if e.pre >= 0]
@@ -93,8 +93,11 @@ def route_of(task: SasTask) -> _Route | None:
         values = {value for pair in moves[var] for value in pair}
         if len(moves[var]) >= 3 and len(values) >= 3:
             route = _Route(var, moves[var])
-    task.__dict__["_route"] = route
+    _ROUTES[task] = route
     return route
+
+
+_ROUTES: WeakKeyDictionary[SasTask, _Route | None] = WeakKeyDictionary()
 
 
 def _stops(task: SasTask, route: _Route, operators: list[Operator], start_state: list[int]) -> list[_Stop]:

@@ -113,10 +113,6 @@ class SasTask:
             for var in self._derived_vars:
                 self._depends[var] = tuple(sorted(self._basic_inputs(var)))
 
-    @property
-    def has_axioms(self) -> bool:
-        return bool(self.rules)
-
     def with_init(self, state: list[int]) -> str:
         """The task's text with another initial state."""
         return "\n".join(
@@ -154,11 +150,7 @@ class SasTask:
 
     def apply(self, state: list[int], operator: Operator) -> list[int]:
         """The successor (derived variables evaluated) of an evaluated state."""
-        new = list(state)
-        for effect in operator.effects:
-            if all(state[v] == x for v, x in effect.conditions):
-                new[effect.var] = effect.post
-        return self.evaluate_axioms(new)
+        return self.evaluate_axioms(successor(state, operator))
 
     def is_goal(self, state: list[int]) -> bool:
         return all(state[v] == x for v, x in self.goal)
@@ -183,11 +175,7 @@ class SasTask:
                     settled = True
             if not self.applicable(state, operator):
                 return None
-            new = list(state)
-            for effect in operator.effects:
-                if all(state[v] == x for v, x in effect.conditions):
-                    new[effect.var] = effect.post
-            state, settled = new, not self.rules
+            state, settled = successor(state, operator), not self.rules
             cost += operator.cost
         if not settled:
             self._settle(state)
@@ -227,6 +215,16 @@ class SasTask:
         if outcome is None or not self.is_goal(outcome[0]):
             return None
         return outcome[1]
+
+
+def successor(state: list[int], operator: Operator) -> list[int]:
+    """The state `operator` leads to from `state`, its derived variables left as they were; the
+    effects' conditions read `state` as it is (derived variables included)."""
+    new = list(state)
+    for effect in operator.effects:
+        if all(state[v] == x for v, x in effect.conditions):
+            new[effect.var] = effect.post
+    return new
 
 
 def _pair(line: str) -> Condition:

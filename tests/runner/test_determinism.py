@@ -4,11 +4,12 @@ whole kitchen), where a wall-clock planner budget used to change lengths and l_i
 
 from __future__ import annotations
 
-import json
 import subprocess
 import sys
 from contextlib import contextmanager
 from pathlib import Path
+
+from test_evaluate import run_evaluation
 
 TOURS = ["task=iqa", "controller=planner_only", "seed=5", "eval.episodes=6", "eval.progress=false",
          "simulator.width=32", "simulator.height=32"]
@@ -16,11 +17,7 @@ TIMING = {"seconds", "episodes_per_second", "wall_seconds"}
 
 
 def evaluate(run_dir: Path, *overrides: str) -> tuple[dict, list[dict]]:
-    result = subprocess.run([sys.executable, "-m", "hiprl", *TOURS, *overrides, f"hydra.run.dir={run_dir}"],
-                            check=False, capture_output=True, text=True, timeout=600)
-    assert result.returncode == 0, result.stderr
-    metrics = json.loads((run_dir / "metrics.json").read_text())
-    episodes = [json.loads(line) for line in (run_dir / "episodes.jsonl").read_text().splitlines()]
+    metrics, episodes = run_evaluation(run_dir, *TOURS, *overrides, timeout=600)
     return _without_timing(metrics), [_without_timing(e) for e in episodes]
 
 

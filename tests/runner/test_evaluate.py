@@ -13,15 +13,20 @@ FAST = ["controller=random", "controller@eval.reference=random", "controller@eva
         "simulator.width=32", "simulator.height=32", "eval.progress=false"]
 
 
-def evaluate(run_dir: Path, *overrides: str) -> tuple[dict, list[dict]]:
+def run_evaluation(run_dir: Path, *overrides: str, timeout: float = 300) -> tuple[dict, list[dict]]:
+    """`python -m hiprl OVERRIDES` into run_dir: its metrics.json and episodes.jsonl."""
     result = subprocess.run(
-        [sys.executable, "-m", "hiprl", *FAST, *overrides, f"hydra.run.dir={run_dir}"],
-        check=False, capture_output=True, text=True, timeout=300,
+        [sys.executable, "-m", "hiprl", *overrides, f"hydra.run.dir={run_dir}"],
+        check=False, capture_output=True, text=True, timeout=timeout,
     )
     assert result.returncode == 0, result.stderr
     metrics = json.loads((run_dir / "metrics.json").read_text())
     episodes = [json.loads(line) for line in (run_dir / "episodes.jsonl").read_text().splitlines()]
     return metrics, episodes
+
+
+def evaluate(run_dir: Path, *overrides: str) -> tuple[dict, list[dict]]:
+    return run_evaluation(run_dir, *FAST, *overrides)
 
 
 @pytest.mark.parametrize(("task", "score", "text"), [("iqa", "accuracy", "question"), ("vsp", "success", "task")])

@@ -35,7 +35,7 @@ from __future__ import annotations
 
 import re
 
-from hiprl.planning.sas import SasTask
+from hiprl.planning.sas import SasTask, successor
 from hiprl.planning.sexpr import SList, parse
 
 _FACT = re.compile(r"\(\s*=\s*\([^()]*\)\s*[^()\s]+\s*\)|\([^()]*\)")
@@ -160,13 +160,9 @@ class ReusableTask:
         operator = self.sas.by_name.get(operator_name)
         if operator is None:
             return None
-        new = list(state)
-        for effect in operator.effects:
-            if any(self.derived[cvar] for cvar, _ in effect.conditions):
-                return None  # would need the axioms evaluated
-            if all(state[cvar] == cval for cvar, cval in effect.conditions):
-                new[effect.var] = effect.post
-        return new
+        if any(self.derived[cvar] for effect in operator.effects for cvar, _ in effect.conditions):
+            return None  # would need the axioms evaluated
+        return successor(state, operator)
 
     def cost(self, operator_name: str) -> int | None:
         operator = self.sas.by_name.get(operator_name)
