@@ -16,7 +16,7 @@ def test_replanning_along_the_plan_stays_valid(domain_text, tmp_path):
     state = replace(state, objects=(ObjectState("Apple|1", "Apple", receptacle=table.id),))
     goal = ("vsp", dict(object_type="Apple", receptacle_type="Fridge"))
     planner = FastDownwardPlanner()
-    reused = 0
+    reused, planned = 0, 0
     for step in range(8):
         problem = build_problem(state, goal[0], **goal[1])
         result = planner.solve(domain_text, problem.text)
@@ -24,10 +24,14 @@ def test_replanning_along_the_plan_stays_valid(domain_text, tmp_path):
         reused += "previous plan" in result.message
         if not result.actions:
             break
+        planned += 1
         assert validate(domain_text, problem.text, result.actions, tmp_path / str(step)) == result.cost
         state = execute(state, problem.resolve(result.plan[0]))
     planner.close()
-    assert reused >= 3  # the rest of the plan was returned along the way
+    # Some calls were answered with the rest of an earlier plan; the last, where the goal held,
+    # with no planner at all.
+    assert planned >= 4 and reused >= 2
+    assert result.status is PlanStatus.GOAL_ALREADY_TRUE and "initial state" in result.message
 
 def test_a_state_the_translation_cannot_express_is_translated_afresh(domain_text, tmp_path):
     base = example_state(8, seed=6)

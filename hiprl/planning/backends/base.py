@@ -4,7 +4,8 @@ Planners run as child processes in their own process group, under a
 wall-clock timeout and (where the planner tolerates it) an address-space
 limit; on timeout the whole group is killed, so nothing is left running.
 Every failure becomes a `PlanResult` status: a planner that crashes, hangs or
-finds no plan is an outcome for the caller, never an exception.
+finds no plan is an outcome for the caller, never an exception. A goal that
+already holds is answered before any planner runs (`goal_check.py`).
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 
+from hiprl.planning.goal_check import goal_holds_initially
 from hiprl.planning.pddl import normalise_domain, normalise_problem
 from hiprl.planning.result import PlanResult, PlanStatus
 from hiprl.planning.sexpr import PddlError
@@ -36,14 +38,20 @@ class ProcessOutcome:
 
 def start_process(command: Sequence[str], *, memory_limit_mb: int | None, **popen) -> subprocess.Popen:
     """A child in its own process group (so that killing the group ends all it started),
-    under an address-space limit."""
+    under an address-space limit.
 
-    def limit_memory():
-        if memory_limit_mb:
-            limit = memory_limit_mb * 1024 * 1024
-            resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
-
-    return subprocess.Popen(command, start_new_session=True, preexec_fn=limit_memory, **popen)
+    The limit is set on the running child (prlimit) rather than in a `preexec_fn`: a
+    `preexec_fn` makes Python fork instead of vfork, and forking a training process of a
+    GB or two costs about 30 ms, more than most searches take. The child has only just
+    been exec'd when the limit lands, long before a search grows."""
+    process = subprocess.Popen(command, start_new_session=True, **popen)
+    if memory_limit_mb:
+        limit = memory_limit_mb * 1024 * 1024
+        try:
+            resource.prlimit(process.pid, resource.RLIMIT_AS, (limit, limit))
+        except (ProcessLookupError, PermissionError):  # already ended: nothing left to limit
+            pass
+    return process
 
 
 def run_process(
@@ -125,7 +133,10 @@ class Planner(ABC):
             domain = normalise_domain(domain_text)
             problem = normalise_problem(problem_text)
             budget = self.timeout if timeout is None else float(timeout)
-            result = self._solve(domain, problem, max(budget - (time.perf_counter() - started), 0.0))
+            if goal_holds_initially(domain, problem):  # an empty plan, without grounding the task
+                result = PlanResult(PlanStatus.GOAL_ALREADY_TRUE, message="the goal holds in the initial state")
+            else:
+                result = self._solve(domain, problem, max(budget - (time.perf_counter() - started), 0.0))
         except PddlError as error:
             result = PlanResult(PlanStatus.ERROR, message=str(error))
         except Exception as error:  # a planner failure is an outcome for the caller, never a crash

@@ -33,12 +33,10 @@ step leads to, the rest of that plan is still valid, with known cost.
 
 from __future__ import annotations
 
-import re
-
+from hiprl.planning.goal_check import INIT_FACT
 from hiprl.planning.sas import SasTask, successor
 from hiprl.planning.sexpr import SList, parse
 
-_FACT = re.compile(r"\(\s*=\s*\([^()]*\)\s*[^()\s]+\s*\)|\([^()]*\)")
 _NOT_PREDICATES = frozenset(
     {
         "and",
@@ -92,7 +90,7 @@ def split_problem(problem_text: str, fluent: frozenset[str]) -> tuple[str, froze
     if start < 0 or goal < start:
         return None
     static, atoms = [], set()
-    for fact in _FACT.findall(problem_text, start + len("(:init"), goal):
+    for fact in INIT_FACT.findall(problem_text, start + len("(:init"), goal):
         words = fact[1:-1].split()
         if words and words[0] in fluent:
             atoms.add(f"{words[0]}({', '.join(words[1:])})")
