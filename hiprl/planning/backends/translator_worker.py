@@ -16,6 +16,7 @@ byte.
 from __future__ import annotations
 
 import contextlib
+import gc
 import io
 import json
 import sys
@@ -90,10 +91,13 @@ def _ground_quantified_effects() -> None:
 
     original = effects.Effect.instantiate
     index: dict = {"key": None}
+    # Per effect of the parsed task (kept with it, so that its id stays its own).
+    binder_cache: dict[int, tuple] = {}
 
     def facts_of(init_facts, fluent_facts) -> tuple[dict, dict]:
         key = (id(init_facts), id(fluent_facts))
         if index["key"] != key:  # a new translation
+            binder_cache.clear()
             by_predicate: dict[str, set] = {}
             for facts in (init_facts, fluent_facts):
                 for atom in facts:
@@ -102,15 +106,22 @@ def _ground_quantified_effects() -> None:
             index.update(key=key, facts=by_predicate, matches={})
         return index["facts"], index["matches"]
 
+    def binders_of(effect) -> tuple[list[str], list]:
+        """The effect's parameter names and the atoms of its condition that bind them all."""
+        if id(effect) not in binder_cache:
+            names = [parameter.name for parameter in effect.parameters]
+            condition = effect.condition
+            parts = condition.parts if isinstance(condition, conditions.Conjunction) else [condition]
+            binder_cache[id(effect)] = (effect, names, [
+                part for part in parts if isinstance(part, conditions.Atom) and set(names) <= set(part.args)
+            ])
+        return binder_cache[id(effect)][1:]
+
     def instantiate(self, var_mapping, init_facts, fluent_facts, objects_by_type, result):
-        names = [parameter.name for parameter in self.parameters]
-        parts = (
-            self.condition.parts if isinstance(self.condition, conditions.Conjunction) else [self.condition]
-        )
-        binders = [
-            part for part in parts if isinstance(part, conditions.Atom) and set(names) <= set(part.args)
-        ]
-        if not names or not binders:
+        if not self.parameters:  # most effects: nothing quantified
+            return original(self, var_mapping, init_facts, fluent_facts, objects_by_type, result)
+        names, binders = binders_of(self)
+        if not binders:
             return original(self, var_mapping, init_facts, fluent_facts, objects_by_type, result)
         facts, matches = facts_of(init_facts, fluent_facts)
 
@@ -162,12 +173,20 @@ def serve() -> None:
     import fast_downward.translate.main  # noqa: F401  (import once, before the first request)
 
     _ground_quantified_effects()
+    # The translator makes some 10^5 short-lived objects a call: the cycle collector, run while it
+    # works, costs about a tenth of its time. It runs once after each reply instead, while the
+    # search runs, over this call's objects only (what the imports made is frozen out of it).
+    gc.freeze()
 
     reply_stream = sys.stdout
     for line in sys.stdin:
         if line.strip():
-            reply_stream.write(json.dumps(translate(json.loads(line))) + "\n")
+            gc.disable()
+            reply = translate(json.loads(line))
+            reply_stream.write(json.dumps(reply) + "\n")
             reply_stream.flush()
+            gc.enable()
+            gc.collect()
 
 
 if __name__ == "__main__":
