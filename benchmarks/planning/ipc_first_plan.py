@@ -21,6 +21,7 @@ failure within the timeout. One core, idle machine.
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import platform
 import random
@@ -56,7 +57,7 @@ def blocksworld(blocks: int, seed: int) -> str:
         out = []
         for stack in stacks:
             out.append(f"(on-table {stack[0]})")
-            out += [f"(on {upper} {lower})" for lower, upper in zip(stack, stack[1:])]
+            out += [f"(on {upper} {lower})" for lower, upper in itertools.pairwise(stack)]
             if not goal:
                 out.append(f"(clear {stack[-1]})")
         return " ".join(out)
@@ -149,7 +150,8 @@ def run_lama_first(domain: str, problem: str, timeout: float) -> dict:
         started = time.perf_counter()
         try:
             done = subprocess.run([sys.executable, str(driver), "--alias", "lama-first", "domain.pddl",
-                                   "problem.pddl"], cwd=work_dir, capture_output=True, text=True, timeout=timeout)
+                                   "problem.pddl"], cwd=work_dir, capture_output=True, text=True, timeout=timeout,
+                                  check=False)
         except subprocess.TimeoutExpired:
             return {"seconds": round(time.perf_counter() - started, 3), "status": "timeout", "length": None,
                     "cost": None}
