@@ -1,0 +1,564 @@
+"""`mode=dataset`: perception frames rendered from the kitchens, for the learned detector and depth networks.
+
+    python -m hiprl mode=dataset mode.out=outputs/perception_data mode.frames_per_room=400
+
+Splits (IQUAD's rooms, the task splits' spawn-seed pools):
+- `train`: the training rooms FloorPlan6..30, spawn seeds of the `train` task split;
+- `val`: the same rooms, spawn seeds of the `seen` split, and poses the train frames never take
+  (each room's poses are partitioned, VAL_POSE_SHARE of them held out);
+- `test`: the unseen rooms FloorPlan1..5, spawn seeds of the `unseen` split.
+
+Each frame is a pure function of (seed, split, room, frame index), drawn before anything renders,
+so any shard can be rendered alone: a spawn seed (objects placed as that episode places them), a
+pose an agent takes (a reachable cell, any of the four rotations and four horizons, or, for
+OPENING_POSE_SHARE of the frames, a receptacle's opening pose from the layout, where the agent
+looks into it) and, for OPEN_SHARE of the frames, an openable receptacle in view and in reach
+opened by AI2-THOR's rules before the frame is taken (at an opening pose, its own receptacle).
+
+On disk, under `out`:
+- `<split>/shard-NNNNN.npz`, `shard_size` frames each (the last one of a split fewer), arrays
+  over the shard's N frames: `rgb` (N, H, W, 3) uint8; `depth` (N, H, W) float16, metres along
+  the optical axis; `classes` (N, H, W) uint8, an index into `IQUAD_CLASSES` (0: background, and
+  anything outside IQUAD's classes); `instances` (N, H, W) int16, 1.. numbering the objects of the
+  frame in the simulator's instance order (0: none; nonzero exactly where `classes` is);
+  `pose` (N, 4) float32, the agent's x, z (metres), rotation and horizon (degrees); `scene` (N,)
+  str; `episode_seed` (N,) int64, the spawn seed; `opened` (N,) str, the id of the receptacle
+  opened for the frame ("" if none). Frames run room by room in the split's room order.
+- `manifest.json`: see `Manifest`. It is written before the first shard and after each one, and
+  marked `complete` at the end, so a killed run leaves a manifest that says what is done.
+
+Shards are byte-identical for the same options (zip members carry a fixed timestamp). A run on
+a folder that holds a manifest made with the same options keeps every shard whose SHA-256 matches
+the manifest's and renders the rest; other options are refused, naming the first difference.
+"""
+
+from __future__ import annotations
+
+import bisect
+import dataclasses
+import functools
+import hashlib
+import io
+import json
+import os
+import time
+import zipfile
+import zlib
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from omegaconf import DictConfig, OmegaConf
+from tqdm import tqdm
+
+from hiprl.errors import ConfigError
+from hiprl.ontology import IQUAD_CLASSES
+from hiprl.perception.detector import iquad_class_of_instance
+from hiprl.runner.build import build
+from hiprl.sim.layout import SCENES, TEST_SCENES, TRAIN_SCENES, load_layout
+from hiprl.sim.types import GRID_SIZE, HORIZONS, ROTATION_STEP, Action, AgentPose
+from hiprl.tasks.splits import SEED_POOL_SIZE, SPLITS
+
+FORMAT_VERSION = 1
+MANIFEST_NAME = "manifest.json"
+MAKE_COMMAND = "python -m hiprl mode=dataset"
+SPLIT_NAMES: tuple[str, ...] = ("train", "val", "test")
+SPLIT_ROOMS: dict[str, tuple[str, ...]] = {"train": TRAIN_SCENES, "val": TRAIN_SCENES, "test": TEST_SCENES}
+#: Spawn seeds come from the task splits' disjoint pools, so val and test frames show the
+#: arrangements the seen- and unseen-room evaluations use, never the training ones.
+SPAWN_POOLS = {"train": SPLITS["train"], "val": SPLITS["seen"], "test": SPLITS["unseen"]}
+VAL_POSE_SHARE = 0.2  # of each training room's poses, held out for val
+OPENING_POSE_SHARE = 0.25  # of frames taken at a receptacle's opening pose
+OPEN_SHARE = 0.5  # of frames for which an openable receptacle in reach is opened
+ROTATIONS: tuple[int, ...] = tuple(range(0, 360, ROTATION_STEP))
+MODALITIES: tuple[str, ...] = ("rgb", "depth", "segmentation")
+CLASS_INDEX: dict[str, int] = {name: index for index, name in enumerate(IQUAD_CLASSES)}
+_ZIP_TIMESTAMP = (1980, 1, 1, 0, 0, 0)  # the earliest a zip member can carry
+_POSE_PARTITION_STREAM, _FRAME_STREAM = 0, 1
+
+
+def _room_code(scene: str) -> int:
+    return zlib.crc32(scene.encode())
+
+
+# -- what to render ---------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class DatasetSpec:
+    """Everything that decides a dataset's frames; `config()` is what the manifest records."""
+
+    simulator: dict  # the simulator's config node (`_target_` and options), built once per room
+    seed: int
+    frames_per_room: int  # train
+    val_frames_per_room: int
+    test_frames_per_room: int
+    shard_size: int
+    rooms: tuple[str, ...] | None = None  # only these rooms (each split keeps its own); None: all
+
+    def __post_init__(self):
+        # The simulator's default modalities do not change the frames: every frame asks for all three.
+        object.__setattr__(self, "simulator", {k: v for k, v in self.simulator.items() if k != "modalities"})
+        if not isinstance(self.seed, int) or self.seed < 0:
+            raise ConfigError(f"seed={self.seed!r}: the dataset's seed must be a non-negative integer")
+        for split in SPLIT_NAMES:
+            count = self.per_room(split)
+            if count < 0:
+                raise ConfigError(f"mode.{self.count_key(split)}={count}: must be at least 0")
+        if not any(self.per_room(split) for split in SPLIT_NAMES):
+            raise ConfigError("mode.frames_per_room, mode.val_frames_per_room and mode.test_frames_per_room "
+                              "are all 0: nothing to render")
+        if self.shard_size < 1:
+            raise ConfigError(f"mode.shard_size={self.shard_size}: must be at least 1")
+        if self.rooms is not None:
+            unknown = [room for room in self.rooms if room not in SCENES]
+            if unknown:
+                raise ConfigError(f"mode.rooms: unknown room {unknown[0]!r} (rooms are FloorPlan1..FloorPlan30)")
+            object.__setattr__(self, "rooms", tuple(room for room in SCENES if room in self.rooms))
+            for split in SPLIT_NAMES:
+                if self.per_room(split) and not self.split_rooms(split):
+                    raise ConfigError(f"mode.rooms={_override_value(self.rooms)} has no {split} room "
+                                      f"({SPLIT_ROOMS[split][0]}..{SPLIT_ROOMS[split][-1]}): add one, or set "
+                                      f"mode.{self.count_key(split)}=0")
+
+    @staticmethod
+    def count_key(split: str) -> str:
+        return "frames_per_room" if split == "train" else f"{split}_frames_per_room"
+
+    def per_room(self, split: str) -> int:
+        return getattr(self, self.count_key(split))
+
+    def split_rooms(self, split: str) -> tuple[str, ...]:
+        return tuple(room for room in SPLIT_ROOMS[split] if self.rooms is None or room in self.rooms)
+
+    def frames(self, split: str) -> int:
+        return self.per_room(split) * len(self.split_rooms(split))
+
+    def shards(self) -> list[Shard]:
+        shards = []
+        for split in SPLIT_NAMES:
+            total = self.frames(split)
+            for index, start in enumerate(range(0, total, self.shard_size)):
+                shards.append(Shard(split, index, start, min(self.shard_size, total - start)))
+        return shards
+
+    def frame_plan(self, split: str, index: int) -> FramePlan:
+        """Frame `index` of `split` (frames run room by room)."""
+        room, k = divmod(index, self.per_room(split))
+        return plan_frame(self.seed, split, self.split_rooms(split)[room], k)
+
+    def config(self) -> dict[str, Any]:
+        """The options, keyed as the command line names them (`seed`, `simulator.width`, `mode.*`)."""
+        mode = {self.count_key(split): self.per_room(split) for split in SPLIT_NAMES}
+        mode["shard_size"] = self.shard_size
+        mode["rooms"] = None if self.rooms is None else list(self.rooms)
+        return json.loads(json.dumps({"seed": self.seed, "simulator": self.simulator, "mode": mode}))
+
+    def command(self, out: str | Path) -> str:
+        """The command line that makes (or resumes) this dataset in `out`."""
+        options = [f"{key}={_override_value(value)}" for key, value in _flat(self.config()).items()
+                   if not key.rpartition(".")[2].startswith("_")]
+        return " ".join([MAKE_COMMAND, f"mode.out={out}", *options])
+
+
+@dataclass(frozen=True)
+class Shard:
+    split: str
+    index: int
+    start: int  # index of its first frame in the split
+    frames: int
+
+    @property
+    def file(self) -> str:
+        """Its path under the dataset folder."""
+        return f"{self.split}/shard-{self.index:05d}.npz"
+
+
+@dataclass(frozen=True)
+class FramePlan:
+    """What one frame shows, drawn before anything renders so that every frame stands alone."""
+
+    scene: str
+    episode_seed: int  # spawn seed: the objects are where that episode puts them
+    pose: AgentPose
+    opens: bool  # open a receptacle in view and in reach, if there is one
+    receptacle: str | None  # the receptacle whose opening pose this is: the one opened, when it can be
+    choice: float  # in [0, 1): which of the receptacles in reach is opened otherwise
+
+
+def _pose_key(pose: AgentPose) -> tuple[tuple[int, int], int, int]:
+    return pose.cell, int(pose.rotation) % 360, int(pose.horizon)
+
+
+@functools.lru_cache(maxsize=128)
+def split_poses(seed: int, split: str, scene: str) -> tuple[AgentPose, ...]:
+    """The poses `split` takes in `scene`: reachable cells x rotations x horizons; the training
+    rooms' poses are partitioned between train and val (VAL_POSE_SHARE held out for val)."""
+    poses = [AgentPose(cx * GRID_SIZE, cz * GRID_SIZE, rotation, horizon)
+             for cx, cz in sorted(load_layout(scene).cells) for rotation in ROTATIONS for horizon in HORIZONS]
+    if split == "test":
+        return tuple(poses)
+    held_out = np.random.default_rng([seed, _room_code(scene), _POSE_PARTITION_STREAM]).random(len(poses))
+    return tuple(pose for pose, u in zip(poses, held_out) if (u < VAL_POSE_SHARE) == (split == "val"))
+
+
+@functools.lru_cache(maxsize=128)
+def _opening_receptacles(seed: int, split: str, scene: str) -> tuple[tuple[str, AgentPose], ...]:
+    """(receptacle id, opening pose) of the receptacles whose opening pose `split` takes."""
+    taken = {_pose_key(pose) for pose in split_poses(seed, split, scene)}
+    return tuple((spec.object_id, spec.opening_pose) for spec in load_layout(scene).receptacles
+                 if _pose_key(spec.opening_pose) in taken)
+
+
+def plan_frame(seed: int, split: str, scene: str, index: int) -> FramePlan:
+    """Frame `index` of `scene` in `split`: a pure function of its arguments."""
+    pool = SPAWN_POOLS[split]
+    rng = np.random.default_rng([seed, pool.code, _room_code(scene), _FRAME_STREAM, index])
+    episode_seed = pool.seed_base + int(rng.integers(SEED_POOL_SIZE))
+    openings = _opening_receptacles(seed, split, scene)
+    receptacle = None
+    if openings and rng.random() < OPENING_POSE_SHARE:
+        receptacle, pose = openings[int(rng.integers(len(openings)))]
+    else:
+        poses = split_poses(seed, split, scene)
+        pose = poses[int(rng.integers(len(poses)))]
+    return FramePlan(scene, episode_seed, pose, bool(rng.random() < OPEN_SHARE), receptacle, float(rng.random()))
+
+
+# -- rendering ----------------------------------------------------------------------------------
+
+
+def label_maps(segmentation: np.ndarray, instance_ids: Sequence[str]) -> tuple[np.ndarray, np.ndarray]:
+    """Per-pixel IQUAD class index and frame instance number (1.. in the simulator's instance
+    order; 0 where the class is background) of a simulator segmentation."""
+    class_of = np.array([CLASS_INDEX.get(iquad_class_of_instance(i), 0) for i in instance_ids], dtype=np.uint8)
+    classes = class_of[segmentation]
+    shown = np.unique(segmentation[classes > 0])
+    number = np.zeros(len(instance_ids), dtype=np.int16)
+    number[shown] = np.arange(1, len(shown) + 1)
+    return classes, number[segmentation]
+
+
+def _open_in_reach(simulator: Any, plan: FramePlan) -> str:
+    """Open the plan's receptacle, or one drawn among those in view and in reach; its id, or ""."""
+    in_reach = [o.object_id for o in simulator.metadata().objects if o.openable and o.visible and not o.is_open]
+    if not in_reach:
+        return ""
+    target = plan.receptacle if plan.receptacle in in_reach else in_reach[int(plan.choice * len(in_reach))]
+    return target if simulator.step(Action("OpenObject", target), ()).success else ""
+
+
+def render_frame(simulator: Any, plan: FramePlan) -> dict[str, Any]:
+    """One frame's arrays, from a simulator of `plan.scene`."""
+    simulator.reset(plan.episode_seed, plan.pose)
+    opened = _open_in_reach(simulator, plan) if plan.opens else ""
+    observation = simulator.observe(MODALITIES)
+    classes, instances = label_maps(observation.segmentation, observation.instance_ids)
+    pose = plan.pose
+    return {
+        "rgb": observation.rgb,
+        "depth": observation.depth.astype(np.float16),
+        "classes": classes,
+        "instances": instances,
+        "pose": np.array([pose.x, pose.z, pose.rotation, pose.horizon], dtype=np.float32),
+        "scene": plan.scene,
+        "episode_seed": np.int64(plan.episode_seed),
+        "opened": opened,
+    }
+
+
+class _RoomSimulators:
+    """One simulator at a time, for the room being rendered (frames run room by room)."""
+
+    def __init__(self, node: Mapping[str, Any]):
+        self._node = OmegaConf.create(dict(node))
+        self.scene: str | None = None
+        self.simulator: Any = None
+
+    def get(self, scene: str) -> Any:
+        if scene != self.scene:
+            self.close()
+            self.simulator, self.scene = build(self._node, scene=scene), scene
+        return self.simulator
+
+    def close(self) -> None:
+        if self.simulator is not None:
+            self.simulator.close()
+        self.simulator = self.scene = None
+
+
+# -- storage ------------------------------------------------------------------------------------
+
+
+@dataclass
+class Manifest:
+    """`manifest.json`: what the folder holds and the options that made it."""
+
+    version: int
+    classes: list[str]  # IQUAD_CLASSES when it was made: index i of `classes` arrays is classes[i]
+    image_size: list[int]  # [height, width]
+    seed: int
+    frames: dict[str, int]  # per split
+    rooms: dict[str, list[str]]  # per split, in frame order
+    shards: list[dict[str, Any]]  # {"split", "file" (under the folder), "frames", "sha256" (None: not written)}
+    config: dict[str, Any]  # DatasetSpec.config(): the options that made it
+    command: str  # the command line that makes or resumes it
+    complete: bool = False  # every shard written
+
+    def write(self, root: Path) -> None:
+        _replace(root / MANIFEST_NAME, (json.dumps(dataclasses.asdict(self), indent=2) + "\n").encode())
+
+    @classmethod
+    def read(cls, root: Path) -> Manifest | None:
+        """The folder's manifest, None if it has none; ConfigError if it cannot be read."""
+        path = root / MANIFEST_NAME
+        if not path.is_file():
+            return None
+        try:
+            return cls(**json.loads(path.read_text()))
+        except (ValueError, TypeError) as error:
+            raise ConfigError(f"{path} is not a perception dataset manifest ({str(error).splitlines()[0]}): "
+                              f"delete {root} and make it again with {MAKE_COMMAND} mode.out={root}") from None
+
+
+def _replace(path: Path, data: bytes) -> None:
+    """Write `path` whole or not at all: a killed run never leaves half a file under its name."""
+    partial = path.with_name(path.name + ".partial")
+    partial.write_bytes(data)
+    os.replace(partial, path)
+
+
+def _sha256(path: Path) -> str:
+    with path.open("rb") as stream:
+        return hashlib.file_digest(stream, "sha256").hexdigest()
+
+
+def _npz_bytes(arrays: Mapping[str, np.ndarray]) -> bytes:
+    """np.savez_compressed's format, with fixed member timestamps so that equal arrays give equal bytes."""
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w", compression=zipfile.ZIP_DEFLATED) as archive:
+        for name, array in arrays.items():
+            member = zipfile.ZipInfo(f"{name}.npy", date_time=_ZIP_TIMESTAMP)
+            member.compress_type = zipfile.ZIP_DEFLATED
+            with archive.open(member, "w", force_zip64=True) as stream:
+                np.lib.format.write_array(stream, np.ascontiguousarray(array), allow_pickle=False)
+    return buffer.getvalue()
+
+
+def write_shard(path: Path, frames: Sequence[Mapping[str, Any]]) -> str:
+    """Stack frames into one shard at `path`; returns its SHA-256."""
+    arrays = {key: np.stack([np.asarray(frame[key]) for frame in frames]) for key in frames[0]}
+    data = _npz_bytes(arrays)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    _replace(path, data)
+    return hashlib.sha256(data).hexdigest()
+
+
+def _flat(mapping: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    flat: dict[str, Any] = {}
+    for key, value in mapping.items():
+        if isinstance(value, Mapping):
+            flat.update(_flat(value, f"{prefix}{key}."))
+        else:
+            flat[f"{prefix}{key}"] = value
+    return flat
+
+
+def _override_value(value: Any) -> str:
+    """`value` as a Hydra command-line override writes it."""
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return str(value).lower()
+    if isinstance(value, (list, tuple)):
+        return "[" + ",".join(_override_value(item) for item in value) + "]"
+    return str(value)
+
+
+def _check_resumable(root: Path, previous: Manifest, spec: DatasetSpec) -> None:
+    """Refuse to add to a folder made with other options, naming the first difference."""
+    fix = f"choose another mode.out, or delete {root} to make it again"
+    if previous.version != FORMAT_VERSION or previous.classes != list(IQUAD_CLASSES):
+        raise ConfigError(f"{root} holds a dataset of format version {previous.version} with "
+                          f"{len(previous.classes)} classes, not version {FORMAT_VERSION} with IQUAD's "
+                          f"{len(IQUAD_CLASSES)}: {fix}")
+    old, new = _flat(previous.config), _flat(spec.config())
+    for key in [*new, *(key for key in old if key not in new)]:
+        if old.get(key, "<unset>") != new.get(key, "<unset>"):
+            raise ConfigError(f"{root} holds a dataset made with {key}={_override_value(old.get(key))}, "
+                              f"not {key}={_override_value(new.get(key))}: {fix}")
+
+
+def _kept_shards(root: Path, previous: Manifest | None) -> dict[str, str]:
+    """file -> SHA-256 of the shards already written whose bytes still match the manifest."""
+    if previous is None:
+        return {}
+    return {entry["file"]: entry["sha256"] for entry in previous.shards
+            if entry.get("sha256") and (root / entry["file"]).is_file()
+            and _sha256(root / entry["file"]) == entry["sha256"]}
+
+
+def _previous_manifest(root: Path, spec: DatasetSpec) -> Manifest | None:
+    """The manifest of an earlier run of `spec` in `root` (None for a new folder); a folder that
+    holds something else, or a dataset made with other options, is refused."""
+    if root.exists() and not root.is_dir():
+        raise ConfigError(f"mode.out={root} is a file, not a folder: choose another mode.out")
+    previous = Manifest.read(root) if root.is_dir() else None
+    if previous is None and root.is_dir() and any(root.iterdir()):
+        raise ConfigError(f"mode.out={root} is a folder that holds other files and no {MANIFEST_NAME}: "
+                          "choose another mode.out")
+    if previous is not None:
+        _check_resumable(root, previous, spec)
+    return previous
+
+
+def build_dataset(out: str | Path, spec: DatasetSpec, progress: bool = True) -> dict[str, Any]:
+    """Render `spec` into `out`, keeping the shards a previous run with the same options wrote;
+    returns a summary (frames per split, frames rendered and kept, seconds, frames/s)."""
+    root = Path(out)
+    previous = _previous_manifest(root, spec)
+    shards = spec.shards()
+    total = sum(shard.frames for shard in shards)
+    simulators = _RoomSimulators(spec.simulator)
+    started = time.perf_counter()
+    rendered = 0
+    try:
+        first = simulators.get(spec.frame_plan(shards[0].split, 0).scene)  # a bad simulator option fails here
+        manifest = Manifest(
+            version=FORMAT_VERSION, classes=list(IQUAD_CLASSES), image_size=[first.height, first.width],
+            seed=spec.seed, frames={split: spec.frames(split) for split in SPLIT_NAMES},
+            rooms={split: list(spec.split_rooms(split)) if spec.frames(split) else [] for split in SPLIT_NAMES},
+            shards=[{"split": s.split, "file": s.file, "frames": s.frames, "sha256": None} for s in shards],
+            config=spec.config(), command=spec.command(out),
+        )
+        kept = _kept_shards(root, previous)
+        for entry in manifest.shards:
+            entry["sha256"] = kept.get(entry["file"])
+        root.mkdir(parents=True, exist_ok=True)
+        manifest.write(root)
+        with tqdm(total=total, unit="frame", desc=f"dataset {root.name}", disable=not progress) as bar:
+            bar.update(sum(s.frames for s in shards if s.file in kept))
+            for shard, entry in zip(shards, manifest.shards):
+                if shard.file in kept:
+                    continue
+                frames = []
+                for index in range(shard.start, shard.start + shard.frames):
+                    plan = spec.frame_plan(shard.split, index)
+                    frames.append(render_frame(simulators.get(plan.scene), plan))
+                    bar.update()
+                entry["sha256"] = write_shard(root / shard.file, frames)
+                rendered += shard.frames
+                manifest.write(root)
+    finally:
+        simulators.close()
+    manifest.complete = True
+    manifest.write(root)
+    seconds = time.perf_counter() - started
+    return {"out": str(root), "frames": manifest.frames, "rendered": rendered, "kept": total - rendered,
+            "seconds": round(seconds, 1), "frames_per_second": round(rendered / seconds, 1) if rendered else None}
+
+
+def dataset_mode(cfg: DictConfig, *, out: str, frames_per_room: int, val_frames_per_room: int,
+                 test_frames_per_room: int, shard_size: int, rooms: list[str] | None, progress: bool) -> dict:
+    """The run function of `mode=dataset` (options: conf/mode/dataset.yaml): renders the perception
+    dataset with the configured simulator (its resolution and renderer) and the top-level seed."""
+    spec = DatasetSpec(
+        simulator=OmegaConf.to_container(cfg.simulator, resolve=True), seed=cfg.seed,
+        frames_per_room=frames_per_room, val_frames_per_room=val_frames_per_room,
+        test_frames_per_room=test_frames_per_room, shard_size=shard_size,
+        rooms=None if rooms is None else tuple(rooms),
+    )
+    summary = build_dataset(out, spec, progress=progress)
+    speed = f", {summary['frames_per_second']} frames/s" if summary["rendered"] else ""
+    print(f"dataset {summary['out']}: {', '.join(f'{n} {s}' for s, n in summary['frames'].items())} frames "
+          f"({summary['rendered']} rendered, {summary['kept']} kept{speed})")
+    return summary
+
+
+# -- reading ------------------------------------------------------------------------------------
+
+
+def open_dataset(root: str | Path, image_size: Sequence[int] | None = None) -> Manifest:
+    """The manifest of a complete dataset whose shards all match their checksums, made for
+    IQUAD_CLASSES (and `image_size`, (height, width), when given); otherwise a one-line ConfigError
+    naming the problem and the command that fixes it."""
+    root = Path(root)
+    if not root.is_dir():
+        raise ConfigError(f"no perception dataset at {root}: make it with {MAKE_COMMAND} mode.out={root}")
+    manifest = Manifest.read(root)
+    if manifest is None:
+        raise ConfigError(f"{root} has no {MANIFEST_NAME}, so it is not a perception dataset: "
+                          f"make one with {MAKE_COMMAND} mode.out={root}")
+    remake = f"delete {root} and make it again with {manifest.command}"
+    if manifest.version != FORMAT_VERSION:
+        raise ConfigError(f"{root} has dataset format version {manifest.version}, this hiprl reads "
+                          f"{FORMAT_VERSION}: {remake}")
+    if manifest.classes != list(IQUAD_CLASSES):
+        raise ConfigError(f"{root} was made for other classes ({len(manifest.classes)}, not IQUAD's "
+                          f"{len(IQUAD_CLASSES)}): {remake}")
+    if image_size is not None and list(manifest.image_size) != list(image_size):
+        (height, width), (made_height, made_width) = image_size, manifest.image_size
+        raise ConfigError(f"{root} holds {made_height}x{made_width} frames, not {height}x{width}: make a "
+                          f"dataset at that size in a new folder with {MAKE_COMMAND} mode.out=<new folder> "
+                          f"simulator.height={height} simulator.width={width}")
+    if not manifest.complete:
+        raise ConfigError(f"{root} is incomplete (its run was stopped): finish it with {manifest.command}")
+    for entry in manifest.shards:
+        path = root / entry["file"]
+        if not path.is_file():
+            raise ConfigError(f"{root} is incomplete: shard {entry['file']} is missing; render it again "
+                              f"with {manifest.command}")
+        if _sha256(path) != entry["sha256"]:
+            raise ConfigError(f"{root}: shard {entry['file']} does not match its checksum; render it again "
+                              f"with {manifest.command}")
+    return manifest
+
+
+class FrameDataset(torch.utils.data.Dataset):
+    """One split of a perception dataset, a dict of tensors per frame: `rgb` float [3, H, W] in 0..1,
+    `depth` float [1, H, W] metres, `classes` long [H, W] (IQUAD_CLASSES indices), `instances` long
+    [H, W] (0: none), `pose` float [4] (x, z, rotation, horizon). `scenes` names each frame's room.
+
+    The folder is validated on construction (open_dataset). A shard is decompressed the first
+    time one of its frames is read and kept (about 30 KB a frame at 64 x 64).
+    """
+
+    def __init__(self, root: str | Path, split: str, image_size: Sequence[int] | None = None):
+        manifest = open_dataset(root, image_size)
+        if split not in manifest.frames:
+            raise ConfigError(f"no split {split!r} in {root} (splits: {', '.join(manifest.frames)})")
+        self.root, self.split, self.manifest = Path(root), split, manifest
+        self._files = [entry["file"] for entry in manifest.shards if entry["split"] == split]
+        counts = [entry["frames"] for entry in manifest.shards if entry["split"] == split]
+        self._starts = np.cumsum([0, *counts]).tolist()
+        self._loaded: dict[int, dict[str, np.ndarray]] = {}
+        self.scenes: tuple[str, ...] = tuple(scene for name in self._files for scene in self._read(name, "scene"))
+
+    def _read(self, file: str, key: str) -> np.ndarray:
+        with np.load(self.root / file, allow_pickle=False) as arrays:
+            return arrays[key]
+
+    def _shard(self, shard: int) -> dict[str, np.ndarray]:
+        if shard not in self._loaded:
+            with np.load(self.root / self._files[shard], allow_pickle=False) as arrays:
+                self._loaded[shard] = {key: arrays[key] for key in ("rgb", "depth", "classes", "instances", "pose")}
+        return self._loaded[shard]
+
+    def __len__(self) -> int:
+        return self._starts[-1]
+
+    def __getitem__(self, index: int) -> dict[str, torch.Tensor]:
+        if not 0 <= index < len(self):
+            raise IndexError(f"frame {index} of a {len(self)}-frame split")
+        shard = bisect.bisect_right(self._starts, index) - 1
+        arrays, i = self._shard(shard), index - self._starts[shard]
+        return {
+            "rgb": torch.from_numpy(arrays["rgb"][i]).permute(2, 0, 1).float().div_(255),
+            "depth": torch.from_numpy(arrays["depth"][i].astype(np.float32)).unsqueeze(0),
+            "classes": torch.from_numpy(arrays["classes"][i].astype(np.int64)),
+            "instances": torch.from_numpy(arrays["instances"][i].astype(np.int64)),
+            "pose": torch.from_numpy(arrays["pose"][i].copy()),
+        }

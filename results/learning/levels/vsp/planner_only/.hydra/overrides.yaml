@@ -1,0 +1,5 @@
+- task=vsp
+- controller=planner_only
+- split=train
+- eval.episodes=200
+- eval.progress=false

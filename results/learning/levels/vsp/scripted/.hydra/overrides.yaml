@@ -1,0 +1,6 @@
+- task=vsp
+- controller=scripted
+- split=train
+- eval.episodes=200
+- eval.progress=false
+- eval.reference_from=results/learning/levels/vsp/planner_only
