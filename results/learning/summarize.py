@@ -1,11 +1,14 @@
 """Markdown tables for results/learning/README.md: every agent's evaluation on the same unseen
-episodes next to Planner Only's, and the training runs' learning curves.
+episodes next to Planner Only's, and the training runs' learning curves; and the curves' figures.
 
     python results/learning/summarize.py
 
 Evaluations are runner output directories (`metrics.json`, `episodes.jsonl`):
 Planner Only's are results/table1/<task>_mapped, the others results/learning/eval/<task>/<agent>.
-Learning curves are results/learning/curves/<run>.jsonl.
+Learning curves are results/learning/curves/<run>.jsonl (and .csv). The figures,
+figures/<task>_learning_curve.png, draw the long from-scratch runs against the levels of
+Planner Only, the scripted hierarchy and Language Only on 200 training episodes
+(levels/<task>/<agent>, the distribution the curves are measured on).
 """
 
 from __future__ import annotations
@@ -16,6 +19,9 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 TABLE1 = HERE.parent / "table1"
+#: task -> the runs its learning-curve figure draws
+FIGURE_RUNS = {"iqa": ("iqa_scratch_120k",), "vsp": ("vsp_scratch_120k",)}
+SMOOTH_ROWS = 10  # 200 training episodes per point of the smoothed curve
 AGENTS = {  # directory name -> what the table calls it
     "planner_only": "Planner Only",
     "scripted": "Scripted hierarchy (no learning)",
@@ -74,8 +80,47 @@ def curve_table(run: str, every: int = 1) -> str:
     return "\n".join(lines)
 
 
+def training_levels(task: str) -> dict[str, float]:
+    """Planner Only's, the scripted hierarchy's and Language Only's score on 200 training episodes."""
+    score = "accuracy" if task == "iqa" else "success"
+    levels = {}
+    for agent, name in (("planner_only", "Planner Only"), ("scripted", "Scripted hierarchy")):
+        path = HERE / "levels" / task / agent / "metrics.json"
+        if path.is_file():
+            metrics = json.loads(path.read_text())
+            levels[name] = metrics[score]
+            if agent == "planner_only" and task == "iqa":
+                levels["Language Only"] = metrics["baseline_accuracy"]
+    return levels
+
+
+def figures() -> list[str]:
+    """Write each task's learning-curve figure; say when each curve first reaches each level."""
+    from hiprl.runner.figures import Curve, learning_curve_figure
+
+    lines = []
+    for task, runs in FIGURE_RUNS.items():
+        paths = [HERE / "curves" / f"{run}.csv" for run in runs]
+        if not all(path.is_file() for path in paths):
+            continue
+        curves = [Curve.read(path) for path in paths]
+        levels = training_levels(task)
+        score = "accuracy" if task == "iqa" else "success"
+        out = learning_curve_figure(curves, HERE / "figures" / f"{task}_learning_curve.png", levels, score,
+                                    SMOOTH_ROWS, title=f"{task.upper()}: HIP-RL, A3C from scratch (GT detections)")
+        for curve in curves:
+            for name, value in levels.items():
+                step = curve.first_reaching(value, SMOOTH_ROWS)
+                lines.append(f"- {curve.name} reaches {name} ({value:.1%}): "
+                             + (f"at {step:,} hierarchical steps" if step is not None else "not within "
+                                f"{int(curve.steps[-1]):,} steps"))
+        lines.append(f"- figure: {out.relative_to(HERE)}")
+    return lines
+
+
 if __name__ == "__main__":
     for task in ("vsp", "iqa"):
         print(comparison_table(task), end="\n\n")
+    print("\n".join(figures()), end="\n\n")
     for path in sorted((HERE / "curves").glob("*.jsonl")):
         print(curve_table(path.stem, every=max(1, len(_rows(path)) // 12)), end="\n\n")
