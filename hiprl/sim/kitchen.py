@@ -29,6 +29,11 @@ OpenGL renderer (`seg_backend="gl"`, the default: one frame gives both) or from
 ray casting with mj_multiRay (`"raycast"`: no OpenGL, but 10 to 20 times slower on
 these rooms, see benchmarks/sim); RGB always from the OpenGL renderer
 (MUJOCO_GL=egl, Mesa's software EGL where there is no GPU).
+
+Appearance (hiprl.sim.appearance): "varied", the default, gives every room its own
+materials and lights, drawn from its name, and every episode's small objects their own
+colour and size (up to SIZE_VARIATION larger than their class); "uniform" is one palette for
+all rooms and class colours and sizes. Depth and segmentation ignore colour either way.
 """
 
 from __future__ import annotations
@@ -36,17 +41,32 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Self
 
 import mujoco
 import numpy as np
 
 from hiprl.ontology import can_contain
+from hiprl.sim.appearance import APPEARANCES, object_tint, room_appearance
 from hiprl.sim.layout import DIRECTIONS, RoomLayout, load_layout
-from hiprl.sim.model import MAX_RESOLUTION, PARKED, build_room_model, to_mj
+from hiprl.sim.model import MAX_RESOLUTION, PARKED, UNIFORM_APPEARANCE, build_room_model, to_mj
 from hiprl.sim.render import GLRenderer, RayCaster, camera_basis, intrinsics, pixel_rays
-from hiprl.sim.spawn import OBJECT_SIZES, SpawnedObject, spawn_objects, start_pose
-from hiprl.sim.types import (ACTIONS, CAMERA_HEIGHT, GRID_SIZE, HORIZONS, INTERACTION_DISTANCE, MODALITIES,
-                             ROTATION_STEP, Action, AgentPose, ObjectState, Observation, SceneMetadata, StepResult)
+from hiprl.sim.spawn import SIZE_VARIATION, SpawnedObject, spawn_objects, start_pose
+from hiprl.sim.types import (
+    ACTIONS,
+    CAMERA_HEIGHT,
+    GRID_SIZE,
+    HORIZONS,
+    INTERACTION_DISTANCE,
+    MODALITIES,
+    ROTATION_STEP,
+    Action,
+    AgentPose,
+    ObjectState,
+    Observation,
+    SceneMetadata,
+    StepResult,
+)
 
 DEFAULT_WIDTH = DEFAULT_HEIGHT = 64  # benchmarks/sim: ~4x the steps/s of 128 x 128, small objects still seen
 SEG_BACKENDS = ("raycast", "gl")
@@ -63,17 +83,21 @@ class _SmallObject:
 
 class KitchenSimulator:
     def __init__(self, scene: str = "FloorPlan1", width: int = DEFAULT_WIDTH, height: int = DEFAULT_HEIGHT,
-                 modalities: Sequence[str] = ("depth", "segmentation"), seg_backend: str = "gl"):
+                 modalities: Sequence[str] = ("depth", "segmentation"), seg_backend: str = "gl",
+                 appearance: str = "varied"):
         self.layout: RoomLayout = load_layout(scene)
         for name, value in (("width", width), ("height", height)):
             if not isinstance(value, (int, np.integer)) or not 1 <= value <= MAX_RESOLUTION:
                 raise ValueError(f"{name} must be an integer in 1..{MAX_RESOLUTION}, got {value!r}")
         if seg_backend not in SEG_BACKENDS:
             raise ValueError(f"unknown seg_backend {seg_backend!r}; choose one of {SEG_BACKENDS}")
+        if appearance not in APPEARANCES:
+            raise ValueError(f"unknown appearance {appearance!r}; choose one of {APPEARANCES}")
         self.modalities = self._checked_modalities(modalities)
         self.width, self.height = int(width), int(height)
         self.seg_backend = seg_backend
-        room = build_room_model(self.layout)
+        self.appearance = appearance
+        room = build_room_model(self.layout, room_appearance(scene) if appearance == "varied" else UNIFORM_APPEARANCE)
         self._room = room
         self.model = room.model
         self.data = mujoco.MjData(self.model)
@@ -108,8 +132,10 @@ class KitchenSimulator:
 
     def reset(self, seed: int, pose: AgentPose | None = None) -> Observation:
         """Start episode `seed`: doors closed, objects spawned for (room, seed), agent at `pose`
-        (default: the seeded start pose)."""
-        spawned = spawn_objects(self.layout, seed)
+        (default: the seeded start pose). With the varied appearance, each object is drawn its own
+        size and colour, in the compiled model (no rebuild)."""
+        varied = self.appearance == "varied"
+        spawned = spawn_objects(self.layout, seed, SIZE_VARIATION if varied else 0.0)
         start = start_pose(self.layout, seed) if pose is None else pose
         if not self._valid_pose(start):
             raise ValueError(f"pose {start} is not a reachable pose in {self.layout.scene}")
@@ -117,6 +143,7 @@ class KitchenSimulator:
         self.data.qpos[:] = 0
         self._open = {rid: False for rid in self._room.mechanisms}
         self.data.mocap_pos[:] = PARKED
+        self._room.restore_class_shapes()
         next_free = {object_type: 0 for object_type in self._room.pool}
         self._objects = {}
         for obj in spawned:
@@ -126,6 +153,8 @@ class KitchenSimulator:
             self._objects[obj.object_id] = _SmallObject(obj, mocap, self._room.pool_instances[mocap], obj.parent, obj.slot)
             angle = math.radians(obj.rotation)
             self.data.mocap_quat[mocap] = (math.cos(angle / 2), 0, 0, math.sin(angle / 2))
+            if varied:
+                self._room.shape_instance(mocap, obj.scale, object_tint(self.layout.scene, seed, obj.object_id))
         self._instance_ids = ("",) + tuple(self._receptacles) + tuple(self._pool_ids())
         self._pose, self._held, self.steps = start, None, 0
         self._changed()
@@ -134,7 +163,7 @@ class KitchenSimulator:
     def step(self, action: Action, modalities: Sequence[str] | None = None) -> StepResult:
         """Apply one primitive action; observe the asked modalities (None: the constructor's, (): none)."""
         if not isinstance(action, Action) or not isinstance(action.name, str):
-            raise ValueError(f"an action must be an Action with a string name, got {action!r}")
+            raise ValueError(f"an action must be an Action with a string name, got {action!r}")  # noqa: TRY004 (documented)
         if self._seed is None:
             raise RuntimeError("call reset(seed) before step()")
         wanted = self.modalities if modalities is None else self._checked_modalities(modalities)
@@ -192,7 +221,7 @@ class KitchenSimulator:
             self._gl.close()
             self._gl = None
 
-    def __enter__(self) -> KitchenSimulator:
+    def __enter__(self) -> Self:
         return self
 
     def __exit__(self, *exc) -> None:
@@ -299,7 +328,7 @@ class KitchenSimulator:
     def _object_position(self, obj: _SmallObject) -> np.ndarray:
         """THOR position of an object's centre, following an open drawer."""
         x, y, z = self._receptacles[obj.parent].slots[obj.slot]
-        position = np.array([x, y + OBJECT_SIZES[obj.spawned.object_type][1] / 2, z])
+        position = np.array([x, y + obj.spawned.size[1] / 2, z])
         mechanism = self._room.mechanisms.get(obj.parent)
         if mechanism is not None and mechanism.slide is not None and self._open[obj.parent]:
             position += mechanism.slide

@@ -13,20 +13,33 @@ until the door opens. Small objects are a fixed pool of mocap bodies
 (`o<k>`, MAX_PER_CLASS of each class) that an episode places or parks under
 the floor, so a room is compiled once per simulator. Nothing collides: the
 simulator is kinematic (mj_kinematics only), geoms are for rendering and rays.
+
+Every surface takes its finish from a RoomAppearance (hiprl.sim.appearance): a plain colour,
+or a material with a builtin texture. UNIFORM_APPEARANCE, the palette below, is one look
+shared by every room. Each episode scales and tints its pool bodies in the compiled model
+(RoomModel.shape_instance), so a varied object costs no rebuild.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
 from dm_control import mjcf
 
 from hiprl.ontology import SMALL_OBJECT_CLASSES
-from hiprl.sim.layout import (DIRECTIONS, FRIDGE_SHELVES, HEAD_HEIGHT, RoomLayout, ReceptacleSpec,
-                              drawer_travel)
+from hiprl.sim.appearance import TEXTURE_SIZE, Lighting, RoomAppearance, Surface, Tint
+from hiprl.sim.layout import (
+    DIRECTIONS,
+    FRIDGE_SHELVES,
+    HEAD_HEIGHT,
+    ReceptacleSpec,
+    RoomLayout,
+    drawer_travel,
+)
 from hiprl.sim.spawn import MAX_PER_CLASS, OBJECT_SIZES
 
 WALL_HEIGHT = 2.7
@@ -43,7 +56,7 @@ COLOURS: dict[str, tuple[float, float, float, float]] = {
     "Sink": (0.62, 0.64, 0.67, 1), "StoveBurner": (0.08, 0.08, 0.08, 1), "cooktop": (0.18, 0.18, 0.2, 1),
     "DiningTable": (0.5, 0.33, 0.2, 1), "SideTable": (0.5, 0.33, 0.2, 1), "Shelf": (0.62, 0.47, 0.3, 1),
     "GarbageCan": (0.3, 0.36, 0.32, 1), "Safe": (0.3, 0.3, 0.32, 1), "handle": (0.75, 0.75, 0.78, 1),
-    "interior": (0.88, 0.86, 0.82, 1),
+    "interior": (0.88, 0.86, 0.82, 1), "fridge_shelf": (0.9, 0.95, 0.97, 1),
 }
 OBJECT_COLOURS: dict[str, tuple[float, float, float, float]] = {
     "Spoon": (0.7, 0.72, 0.78, 1), "Fork": (0.55, 0.6, 0.7, 1), "Knife": (0.85, 0.85, 0.9, 1),
@@ -52,6 +65,14 @@ OBJECT_COLOURS: dict[str, tuple[float, float, float, float]] = {
     "Container": (0.55, 0.85, 0.9, 1), "Bread": (0.8, 0.55, 0.25, 1), "Mug": (0.95, 0.5, 0.1, 1),
     "Potato": (0.55, 0.4, 0.22, 1),
 }
+
+UNIFORM_APPEARANCE = RoomAppearance({name: Surface(rgba) for name, rgba in COLOURS.items()},
+                                    Lighting(0.45, 0.35, (0.3, 0.5, -1.0), (0.45, 0.45, 0.42)))
+#: the model fields a pool body's size lives in, all scaling with it about the body's origin (no
+#: collision bounding volumes: nothing collides, so the model has none)
+SHAPE_FIELDS = ("geom_size", "geom_pos", "geom_rbound", "geom_aabb")
+
+Finishes = Mapping[str, dict]  # surface name -> the geom attributes that give it its look
 
 
 def to_mj(point) -> np.ndarray:
@@ -76,22 +97,42 @@ class RoomModel:
     pool: dict[str, list[int]]  # small class -> mocap indices of its pool bodies
     pool_instances: dict[int, int]  # mocap index -> instance index
     geom_instance: np.ndarray  # (ngeom,) instance index of every geom (0: background)
+    pool_geoms: dict[int, np.ndarray]  # mocap index -> its geoms
+    _class_shapes: dict[str, np.ndarray] = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        # the pool bodies as compiled (class size and colour), which every episode starts from
+        self._class_shapes = {name: getattr(self.model, name).copy() for name in SHAPE_FIELDS + ("geom_rgba",)}
+
+    def restore_class_shapes(self) -> None:
+        for name, values in self._class_shapes.items():
+            getattr(self.model, name)[:] = values
+
+    def shape_instance(self, mocap: int, scale: float, tint: Tint) -> None:
+        """Make pool body `mocap` an instance `scale` times its class size, in its class colours
+        tinted by `tint`. Every geom position, size and bound scales about the body's origin,
+        so rendering, rays and bounding volumes stay consistent."""
+        model, base, geoms = self.model, self._class_shapes, self.pool_geoms[mocap]
+        for name in SHAPE_FIELDS:
+            getattr(model, name)[geoms] = base[name][geoms] * scale
+        model.geom_rgba[geoms] = tint.apply(base["geom_rgba"][geoms])
 
 
-def build_room_model(layout: RoomLayout) -> RoomModel:
+def build_room_model(layout: RoomLayout, appearance: RoomAppearance = UNIFORM_APPEARANCE) -> RoomModel:
     root = mjcf.RootElement(model=layout.scene)
     root.compiler.angle = "radian"
-    _visual_settings(root)
+    _visual_settings(root, appearance.lighting)
+    finishes = _finishes(root, appearance)
     root.default.geom.set_attributes(contype=0, conaffinity=0)
     world = root.worldbody
-    _room_shell(world, layout)
+    _room_shell(world, layout, finishes)
     names: dict[str, str] = {}
     for index, spec in enumerate(layout.receptacles, start=1):
         body_name = f"r{index}"
         names[body_name] = spec.object_id
-        _receptacle(world, body_name, spec, layout)
-    _counter_fronts(world, layout)
-    _tops_over_bare_units(world, layout)
+        _receptacle(world, body_name, spec, layout, finishes)
+    _counter_fronts(world, layout, finishes)
+    _tops_over_bare_units(world, layout, finishes)
     pool_names = []
     for object_type in SMALL_OBJECT_CLASSES:
         for k in range(MAX_PER_CLASS):
@@ -108,13 +149,14 @@ def build_room_model(layout: RoomLayout) -> RoomModel:
         if base in names:
             body_instance[body_id] = receptacle_instances[names[base]]
     pool: dict[str, list[int]] = {c: [] for c in SMALL_OBJECT_CLASSES}
-    pool_instances = {}
+    pool_instances, pool_geoms = {}, {}
     next_instance = len(layout.receptacles) + 1
     for object_type, name in pool_names:
         body_id = model.body(name).id
         mocap = int(model.body_mocapid[body_id])
         pool[object_type].append(mocap)
         pool_instances[mocap] = next_instance
+        pool_geoms[mocap] = np.flatnonzero(model.geom_bodyid == body_id)
         body_instance[body_id] = next_instance
         next_instance += 1
     mechanisms = {}
@@ -130,10 +172,10 @@ def build_room_model(layout: RoomLayout) -> RoomModel:
             low, high = joint.range
             mechanisms[spec.object_id] = Mechanism(int(joint.qposadr[0]), float(low if low else high), None)
     geom_instance = body_instance[model.geom_bodyid]
-    return RoomModel(model, receptacle_instances, mechanisms, pool, pool_instances, geom_instance)
+    return RoomModel(model, receptacle_instances, mechanisms, pool, pool_instances, geom_instance, pool_geoms)
 
 
-def _visual_settings(root: mjcf.RootElement) -> None:
+def _visual_settings(root: mjcf.RootElement, lighting: Lighting) -> None:
     # Shadows and multisampling off: they cost ~20x per frame on a software renderer.
     quality = root.visual.quality
     quality.shadowsize, quality.offsamples = 0, 0
@@ -142,27 +184,46 @@ def _visual_settings(root: mjcf.RootElement) -> None:
     quality.numslices, quality.numstacks, quality.numquads = 10, 5, 1
     glob = getattr(root.visual, "global")
     glob.fovy, glob.offwidth, glob.offheight = 60, MAX_RESOLUTION, MAX_RESOLUTION
-    root.visual.headlight.set_attributes(ambient=(0.45, 0.45, 0.45), diffuse=(0.35, 0.35, 0.35), specular=(0, 0, 0))
+    root.visual.headlight.set_attributes(ambient=(lighting.ambient,) * 3, diffuse=(lighting.diffuse,) * 3,
+                                         specular=(0, 0, 0))
     root.visual.map.set_attributes(znear=0.002, zfar=4.0)
     root.statistic.set_attributes(extent=10.0, center=(0, 0, 1))
-    root.worldbody.add("light", directional="true", castshadow="false", dir=(0.3, 0.5, -1.0),
-                       diffuse=(0.45, 0.45, 0.42), specular=(0, 0, 0))
+    root.worldbody.add("light", directional="true", castshadow="false", dir=lighting.sun_direction,
+                       diffuse=lighting.sun_diffuse, specular=(0, 0, 0))
 
 
-def _box(parent, lo, hi, rgba, name: str | None = None):
+def _finishes(root: mjcf.RootElement, appearance: RoomAppearance) -> Finishes:
+    """Geom attributes of every surface: a plain surface is the geom's own colour; a textured one
+    a material whose texture carries the colour (the material's own colour stays white)."""
+    finishes = {}
+    for name, surface in appearance.surfaces.items():
+        texture = surface.texture
+        if texture is None:
+            finishes[name] = {"rgba": surface.rgba}
+            continue
+        root.asset.add("texture", name=name, type="2d", builtin=texture.builtin, rgb1=surface.rgba[:3],
+                       rgb2=texture.second, mark=texture.mark, markrgb=texture.mark_rgb, random=texture.random,
+                       width=TEXTURE_SIZE, height=TEXTURE_SIZE)
+        root.asset.add("material", name=name, texture=name, texrepeat=texture.repeat,
+                       texuniform=str(texture.uniform).lower())
+        finishes[name] = {"material": name}
+    return finishes
+
+
+def _box(parent, lo, hi, finish: dict):
     """An axis-aligned box between THOR corners lo and hi."""
     lo, hi = to_mj(lo), to_mj(hi)
     centre, half = (lo + hi) / 2, np.maximum(np.abs(hi - lo) / 2, 1e-3)
-    return parent.add("geom", type="box", pos=centre, size=half, rgba=rgba, name=name)
+    return parent.add("geom", type="box", pos=centre, size=half, **finish)
 
 
-def _room_shell(world, layout: RoomLayout) -> None:
+def _room_shell(world, layout: RoomLayout, finishes: Finishes) -> None:
     x0, z0, x1, z1 = layout.bounds
-    _box(world, (x0 - 0.1, -0.1, z0 - 0.1), (x1 + 0.1, 0.0, z1 + 0.1), COLOURS["floor"])
-    _box(world, (x0 - 0.1, WALL_HEIGHT, z0 - 0.1), (x1 + 0.1, WALL_HEIGHT + 0.1, z1 + 0.1), COLOURS["ceiling"])
+    _box(world, (x0 - 0.1, -0.1, z0 - 0.1), (x1 + 0.1, 0.0, z1 + 0.1), finishes["floor"])
+    _box(world, (x0 - 0.1, WALL_HEIGHT, z0 - 0.1), (x1 + 0.1, WALL_HEIGHT + 0.1, z1 + 0.1), finishes["ceiling"])
     for lo, hi in (((x0 - 0.1, 0, z0 - 0.1), (x0, WALL_HEIGHT, z1 + 0.1)), ((x1, 0, z0 - 0.1), (x1 + 0.1, WALL_HEIGHT, z1 + 0.1)),
                    ((x0, 0, z0 - 0.1), (x1, WALL_HEIGHT, z0)), ((x0, 0, z1), (x1, WALL_HEIGHT, z1 + 0.1))):
-        _box(world, lo, hi, COLOURS["wall"])
+        _box(world, lo, hi, finishes["wall"])
 
 
 def _local_frame(spec: ReceptacleSpec) -> tuple[float, float, float, float]:
@@ -185,25 +246,25 @@ def _hinge_side(spec: ReceptacleSpec) -> int:
     return -1 if offset > 0.05 else 1
 
 
-def _receptacle(world, body_name: str, spec: ReceptacleSpec, layout: RoomLayout) -> None:
+def _receptacle(world, body_name: str, spec: ReceptacleSpec, layout: RoomLayout, finishes: Finishes) -> None:
     kind = spec.object_type
-    colour = COLOURS.get(kind, COLOURS["Cabinet"])
+    kind_finish = finishes.get(kind, finishes["Cabinet"])
     if kind in ("CounterTop", "Shelf"):  # a world-aligned slab, cut around any sink basin in it
         body = world.add("body", name=body_name, pos=to_mj(spec.center))
         holes = [np.array(s.box_min + s.box_max) for s in layout.receptacles if s.object_type == "Sink"]
         centre = np.array(spec.center)
         for piece in _slab_pieces(np.array(spec.box_min), np.array(spec.box_max), holes if kind == "CounterTop" else []):
-            _box(body, piece[:3] - centre, piece[3:] - centre, COLOURS["counter"] if kind == "CounterTop" else colour)
+            _box(body, piece[:3] - centre, piece[3:] - centre, finishes["counter"] if kind == "CounterTop" else kind_finish)
         return
     w, d, h, yaw = _local_frame(spec)
     body = world.add("body", name=body_name, pos=to_mj(spec.center), euler=(0, 0, yaw))
 
-    def panel(parent, lo, hi, rgba=colour):
+    def panel(parent, lo, hi, finish=kind_finish):
         lo, hi = np.array(lo, dtype=float), np.array(hi, dtype=float)
-        parent.add("geom", type="box", pos=(lo + hi) / 2, size=np.maximum((hi - lo) / 2, 1e-3), rgba=rgba)
+        parent.add("geom", type="box", pos=(lo + hi) / 2, size=np.maximum((hi - lo) / 2, 1e-3), **finish)
 
     if kind in ("Cabinet", "Fridge", "Microwave", "Safe"):
-        inner = COLOURS["interior"]
+        inner = finishes["interior"]
         panel(body, (-w, -d, -h), (w, -d + PANEL, h))  # back
         panel(body, (-w, -d, -h), (-w + PANEL, d - PANEL, h))  # sides
         panel(body, (w - PANEL, -d, -h), (w, d - PANEL, h))
@@ -213,7 +274,7 @@ def _receptacle(world, body_name: str, spec: ReceptacleSpec, layout: RoomLayout)
         if kind == "Fridge":
             for level in FRIDGE_SHELVES[1:]:
                 panel(body, (-w + PANEL, -d + PANEL, -h + level - PANEL), (w - PANEL, d - 0.08, -h + level),
-                      (0.9, 0.95, 0.97, 1))
+                      finishes["fridge_shelf"])
         side = _hinge_side(spec)
         door = body.add("body", name=f"{body_name}_door", pos=(side * w, d, 0))
         door.add("joint", name=f"{body_name}_joint", type="hinge", axis=(0, 0, 1),
@@ -222,19 +283,19 @@ def _receptacle(world, body_name: str, spec: ReceptacleSpec, layout: RoomLayout)
         panel(door, (min(0, -side * 2 * w), -PANEL, -h), (max(0, -side * 2 * w), thickness - PANEL, h))
         handle_x, handle_h = -side * (2 * w - 0.06), (0.3 if kind == "Fridge" else 0.08)
         panel(door, (handle_x - 0.012, thickness - PANEL, -handle_h), (handle_x + 0.012, thickness + 0.01, handle_h),
-              COLOURS["handle"])
+              finishes["handle"])
     elif kind == "Drawer":
-        panel(body, (-w, -d, h - PANEL), (w, d - PANEL, h), COLOURS["base"])  # housing lid
+        panel(body, (-w, -d, h - PANEL), (w, d - PANEL, h), finishes["base"])  # housing lid
         tray = body.add("body", name=f"{body_name}_door", pos=(0, 0, 0))
         travel = float(np.abs(drawer_travel(np.array(spec.box_min + spec.box_max), spec.facing)).sum())
         tray.add("joint", name=f"{body_name}_joint", type="slide", axis=(0, 1, 0), range=(0, travel))
         top = h - PANEL - 0.005
-        panel(tray, (-w + PANEL, -d, -h), (w - PANEL, d - PANEL, -h + PANEL), COLOURS["interior"])  # bottom
+        panel(tray, (-w + PANEL, -d, -h), (w - PANEL, d - PANEL, -h + PANEL), finishes["interior"])  # bottom
         panel(tray, (-w + PANEL, -d, -h), (-w + 2 * PANEL, d - PANEL, top))
         panel(tray, (w - 2 * PANEL, -d, -h), (w - PANEL, d - PANEL, top))
         panel(tray, (-w + PANEL, -d, -h), (w - PANEL, -d + PANEL, top))
         panel(tray, (-w, d - PANEL, -h), (w, d, h))  # front
-        panel(tray, (-0.08, d, -0.012), (0.08, d + 0.02, 0.012), COLOURS["handle"])
+        panel(tray, (-0.08, d, -0.012), (0.08, d + 0.02, 0.012), finishes["handle"])
     elif kind in ("Sink", "GarbageCan"):
         panel(body, (-w, -d, -h), (w, d, -h + PANEL))
         panel(body, (-w, -d, -h), (-w + PANEL, d, h))
@@ -244,9 +305,9 @@ def _receptacle(world, body_name: str, spec: ReceptacleSpec, layout: RoomLayout)
         if kind == "Sink":  # faucet behind the basin (decor, part of the background)
             world.add("geom", type="cylinder", size=(0.015, 0.12),
                       pos=to_mj(np.array(spec.center) + np.array(_back_offset(spec, d + 0.05)) + (0, h + 0.12, 0)),
-                      rgba=COLOURS["handle"])
+                      **finishes["handle"])
     elif kind == "StoveBurner":
-        body.add("geom", type="cylinder", size=(min(w, d) * 0.9, h), rgba=colour)
+        body.add("geom", type="cylinder", size=(min(w, d) * 0.9, h), **kind_finish)
     else:  # DiningTable, SideTable
         thickness = 0.04
         panel(body, (-w, -d, h - thickness), (w, d, h))
@@ -279,7 +340,7 @@ def _slab_pieces(lo: np.ndarray, hi: np.ndarray, holes: list[np.ndarray]) -> lis
     return pieces
 
 
-def _counter_fronts(world, layout: RoomLayout) -> None:
+def _counter_fronts(world, layout: RoomLayout, finishes: Finishes) -> None:
     """Solid base cabinets under every counter wherever no receptacle stands below it, so a
     counter reads as a row of cabinets: 5 cm columns along the counter's length, merged."""
     cell = 0.05
@@ -292,33 +353,35 @@ def _counter_fronts(world, layout: RoomLayout) -> None:
             continue
         dx, _ = DIRECTIONS[counter.facing]
         along = 2 if dx else 0  # the counter's length runs across its facing
-        other = 0 if along == 2 else 2
-        n = max(1, int(round((hi[along] - lo[along]) / cell)))
+        n = max(1, round((hi[along] - lo[along]) / cell))
         edges = np.linspace(lo[along], hi[along], n + 1)
         centres = (edges[:-1] + edges[1:]) / 2
-
-        def columns(pieces) -> np.ndarray:
-            hit = np.zeros(n, dtype=bool)
-            for s in pieces:
-                a, b = np.array(s.box_min), np.array(s.box_max)
-                if a[other] < hi[other] and lo[other] < b[other] and a[1] < lo[1]:
-                    hit |= (centres > a[along] - 0.01) & (centres < b[along] + 0.01)
-            return hit
-
         # columns under a sink stop below its basin
         top = np.full(n, lo[1])
         for sink in sinks:
-            top[columns([sink])] = min(lo[1], sink.box_min[1])
-        free = ~columns(under)
+            top[_columns_over(lo, hi, along, centres, [sink])] = min(lo[1], sink.box_min[1])
+        free = ~_columns_over(lo, hi, along, centres, under)
         for height in np.unique(top):
             for start, stop in _runs(free & (top == height)):
                 box_lo, box_hi = lo.copy(), hi.copy()
                 box_lo[1], box_hi[1] = 0.0, height - 0.002
                 box_lo[along], box_hi[along] = edges[start], edges[stop]
-                _box(world, box_lo, box_hi, COLOURS["base"])
+                _box(world, box_lo, box_hi, finishes["base"])
 
 
-def _tops_over_bare_units(world, layout: RoomLayout) -> None:
+def _columns_over(lo: np.ndarray, hi: np.ndarray, along: int, centres: np.ndarray,
+                  pieces: list[ReceptacleSpec]) -> np.ndarray:
+    """Which columns of the counter lo..hi (centres along axis `along`) stand over one of `pieces`."""
+    other = 0 if along == 2 else 2
+    hit = np.zeros(len(centres), dtype=bool)
+    for s in pieces:
+        a, b = np.array(s.box_min), np.array(s.box_max)
+        if a[other] < hi[other] and lo[other] < b[other] and a[1] < lo[1]:
+            hit |= (centres > a[along] - 0.01) & (centres < b[along] + 0.01)
+    return hit
+
+
+def _tops_over_bare_units(world, layout: RoomLayout, finishes: Finishes) -> None:
     """A work top over base cabinets and drawers that no counter of the data covers
     (part of the background, like the walls)."""
     counters = [s for s in layout.receptacles if s.object_type == "CounterTop"]
@@ -331,7 +394,7 @@ def _tops_over_bare_units(world, layout: RoomLayout) -> None:
         bottom = max(unit.box_max[1] + 0.005, 0.86)
         lo, hi = np.array(unit.box_min), np.array(unit.box_max)
         lo[1], hi[1] = bottom, bottom + 0.04
-        _box(world, lo, hi, COLOURS["counter"])
+        _box(world, lo, hi, finishes["counter"])
 
 
 def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
