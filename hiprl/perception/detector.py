@@ -17,7 +17,7 @@ import numpy as np
 from hiprl.knowledge.records import Box3D
 from hiprl.ontology import AI2THOR_TO_IQUAD, SMALL_OBJECT_CLASSES
 from hiprl.perception.geometry import Intrinsics, backproject
-from hiprl.sim.types import Observation
+from hiprl.sim.types import AgentPose, Observation
 
 
 @dataclass(frozen=True)
@@ -57,6 +57,20 @@ def iquad_class_of_instance(instance_id: str) -> str | None:
     return AI2THOR_TO_IQUAD.get(name)
 
 
+def box_of_pixels(pixels: np.ndarray, depth: np.ndarray, pose: AgentPose, intrinsics: Intrinsics,
+                  min_pixels: int) -> tuple[Box3D, int] | None:
+    """The world-frame box around an object's pixels (flat indices into the (H, W) `depth`
+    image) and how many pixels made it; only pixels with a valid depth count, and fewer
+    than `min_pixels` of them make no box (a sliver says little about where it is)."""
+    values = depth.ravel()[pixels]
+    valid = np.isfinite(values) & (values > 0)
+    pixels, values = pixels[valid], values[valid]
+    if len(pixels) < min_pixels:
+        return None
+    width = depth.shape[1]
+    return Box3D.around(backproject(pixels // width, pixels % width, values, pose, intrinsics)), len(pixels)
+
+
 @dataclass
 class GroundTruthDetector:
     """`perception=gt`: the simulator's instance masks and depth, backprojected.
@@ -81,9 +95,6 @@ class GroundTruthDetector:
         counts = np.bincount(labels, minlength=len(observation.instance_ids))
         order = np.argsort(labels, kind="stable")
         starts = np.concatenate([[0], np.cumsum(counts)])
-        width = observation.segmentation.shape[1]
-        depth = observation.depth.ravel()
-        valid = np.isfinite(depth) & (depth > 0)
         detections = []
         for index in np.flatnonzero(counts >= self.min_pixels):
             instance_id = observation.instance_ids[index]
@@ -92,10 +103,9 @@ class GroundTruthDetector:
             object_class = iquad_class_of_instance(instance_id)
             if object_class is None:
                 continue
-            pixels = order[starts[index]:starts[index + 1]]
-            pixels = pixels[valid[pixels]]
-            if len(pixels) < self.min_pixels:
-                continue
-            points = backproject(pixels // width, pixels % width, depth[pixels], observation.pose, intrinsics)
-            detections.append(Detection(object_class, Box3D.around(points), 1.0, len(pixels), instance_id))
+            lifted = box_of_pixels(order[starts[index]:starts[index + 1]], observation.depth, observation.pose,
+                                   intrinsics, self.min_pixels)
+            if lifted is not None:
+                box, pixels = lifted
+                detections.append(Detection(object_class, box, 1.0, pixels, instance_id))
         return detections
