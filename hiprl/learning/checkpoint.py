@@ -28,14 +28,14 @@ def train_command(task: str, kind: str) -> str:
     return f"python -m hiprl mode=train task={task} controller={kind}"
 
 
-def save_checkpoint(path: str | Path, contents: dict[str, Any]) -> None:
-    """Write to a temporary file beside `path`, then rename: a kill mid-write leaves the
-    previous checkpoint intact."""
+def save_checkpoint(path: str | Path, contents: dict[str, Any], checkpoint_format: str = FORMAT) -> None:
+    """Write `contents`, marked as of `checkpoint_format`, to a temporary file beside `path`, then rename:
+    a kill mid-write leaves the previous checkpoint intact."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     temporary = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     with open(temporary, "wb") as stream:
-        torch.save({"format": FORMAT, **contents}, stream)
+        torch.save({"format": checkpoint_format, **contents}, stream)
         stream.flush()
         os.fsync(stream.fileno())
     os.replace(temporary, path)

@@ -1,0 +1,140 @@
+"""`perception=learned`: objects and depth predicted from RGB alone, lifted to 3D boxes.
+
+The detector reads an observation's RGB image and the agent's pose, nothing
+else (no masks, depth, ids or metadata from the simulator). One network
+(`hiprl.perception.networks`) predicts per-pixel classes, instance centres
+and metric depth from the image and the camera's pitch; instances are lifted to world boxes with the predicted
+depth exactly as the GT detector lifts its masks with the true depth
+(`box_of_pixels`). The predicted depth of the last frame stays available as
+`last_predicted_depth`, for a free-space map built without GT depth.
+
+Weights are a self-describing torch file (`WEIGHTS_FORMAT`) written by
+`python -m hiprl mode=perception_train`; they carry the class list and image
+size they were trained for, checked when the detector is built.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+from hiprl.errors import ConfigError
+from hiprl.learning.checkpoint import CheckpointError, read_checkpoint
+from hiprl.ontology import IQUAD_CLASSES
+from hiprl.perception.detector import Detection, box_of_pixels
+from hiprl.perception.geometry import Intrinsics
+from hiprl.perception.networks import (
+    Instance,
+    PerceptionNetwork,
+    PerceptionNetworkConfig,
+    extract_instances,
+    floor_inverse_depth,
+    fused_for_inference,
+)
+from hiprl.resources import PACKAGE_DIR
+from hiprl.sim.types import Observation
+
+WEIGHTS_FORMAT = "hiprl-perception/1"
+DEFAULT_WEIGHTS = PACKAGE_DIR / "perception" / "weights" / "perception.pt"
+TRAIN_COMMAND = "python -m hiprl mode=perception_train"
+DATASET_COMMAND = "python -m hiprl mode=dataset"
+
+
+def load_perception_weights(path: str | Path,
+                            image_size: Sequence[int] | None = None) -> tuple[PerceptionNetwork, dict[str, Any]]:
+    """The trained network (eval mode) and the file's contents. CheckpointError, one line
+    ending in the command that makes weights, when the file is missing, unreadable, of
+    another format, for other classes or (when `image_size` is given) another image size."""
+    path = Path(path)
+    how = (f"make weights with `{DATASET_COMMAND}` then `{TRAIN_COMMAND}`, and copy its perception.pt to "
+           f"{DEFAULT_WEIGHTS} or name it with perception.weights=PATH")
+    contents = read_checkpoint(path, WEIGHTS_FORMAT, how, what="perception weights", weights_only=True)
+    if list(contents.get("classes", ())) != list(IQUAD_CLASSES):
+        raise CheckpointError(f"{path} was trained for the classes {list(contents.get('classes', ()))}, "
+                              f"not hiprl's {len(IQUAD_CLASSES)} IQUAD classes: {how}")
+    trained_size = list(contents.get("image_size", ()))
+    if len(trained_size) != 2:
+        raise CheckpointError(f"{path} does not say the image size it was trained on: {how}")
+    if image_size is not None and trained_size != list(image_size):
+        height, width = image_size
+        size = f"simulator.height={height} simulator.width={width}"
+        raise CheckpointError(f"{path} was trained on {'x'.join(map(str, trained_size))} images, not {height}x{width} "
+                              f"(the simulator's height x width): make weights for that size with "
+                              f"`{DATASET_COMMAND} mode.out=DIR {size}` then `{TRAIN_COMMAND} mode.dataset=DIR {size}`")
+    try:
+        network = PerceptionNetwork(PerceptionNetworkConfig.from_dict(contents["network"]))
+        network.load_state_dict(contents["state_dict"])
+    except (KeyError, TypeError, RuntimeError, ConfigError) as error:
+        problem = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
+        raise CheckpointError(f"{path} does not hold a loadable perception network ({problem}): {how}") from None
+    return network.eval(), contents
+
+
+class LearnedDetector:
+    """Detections from RGB and pose: the trained network's instances lifted with its depth.
+
+    `weights`: the file to load (default: the weights shipped in the package).
+    `image_size`: (height, width) the simulator renders; the weights must be
+    for that size. Instances below `min_score` (centre confidence times class
+    probability) or `min_pixels` pixels are dropped; `centre_threshold`,
+    `centre_kernel` and `max_centres` choose the instance centres
+    (`extract_instances`).
+    """
+
+    modalities: tuple[str, ...] = ("rgb",)
+
+    def __init__(self, weights: str | None = None, image_size: Sequence[int] | None = None, min_pixels: int = 4,
+                 min_score: float = 0.2, centre_threshold: float = 0.1, centre_kernel: int = 3,
+                 max_centres: int = 32):
+        if min_pixels < 1:
+            raise ValueError(f"min_pixels must be at least 1, got {min_pixels}")
+        if not 0.0 <= min_score <= 1.0:
+            raise ValueError(f"min_score must be in 0..1, got {min_score}")
+        if centre_kernel < 1 or centre_kernel % 2 == 0:
+            raise ValueError(f"centre_kernel must be an odd number of pixels, got {centre_kernel}")
+        if max_centres < 1:
+            raise ValueError(f"max_centres must be at least 1, got {max_centres}")
+        self.weights = Path(weights) if weights is not None else DEFAULT_WEIGHTS
+        network, contents = load_perception_weights(self.weights, image_size)
+        self.network = fused_for_inference(network)
+        self.image_size: tuple[int, int] = tuple(contents["image_size"])
+        self.min_pixels, self.min_score = min_pixels, min_score
+        self.centre_threshold, self.centre_kernel, self.max_centres = centre_threshold, centre_kernel, max_centres
+        #: (H, W) float32 z-depth in metres predicted for the last frame `detect` saw; None before the first
+        self.last_predicted_depth: np.ndarray | None = None
+
+    def predict(self, rgb: np.ndarray, horizon: float, intrinsics: Intrinsics) -> tuple[list[Instance], np.ndarray]:
+        """The instances of one (H, W, 3) uint8 image taken at camera pitch `horizon` (degrees,
+        down) with `intrinsics`, and its predicted z-depth (H, W) in metres."""
+        if rgb.shape != (*self.image_size, 3):
+            raise ValueError(f"the learned detector's weights are for {self.image_size[0]}x{self.image_size[1]} "
+                             f"RGB images, got an image of shape {tuple(rgb.shape)}")
+        image = torch.from_numpy(np.ascontiguousarray(rgb)).permute(2, 0, 1).unsqueeze(0).float().div(255.0)
+        floor = floor_inverse_depth(torch.tensor([float(horizon)]), intrinsics, *self.image_size)
+        with torch.inference_mode():
+            outputs = self.network(image.contiguous(memory_format=torch.channels_last),
+                                   floor.contiguous(memory_format=torch.channels_last))
+        instances = extract_instances(outputs, self.centre_threshold, self.centre_kernel, self.max_centres,
+                                      self.min_pixels)[0]
+        depth = outputs["log_depth"][0, 0].exp().numpy().astype(np.float32)
+        return instances, depth
+
+    def detect(self, observation: Observation, intrinsics: Intrinsics) -> list[Detection]:
+        if observation.rgb is None:
+            raise ValueError("the learned detector needs an observation with rgb")
+        pose = observation.pose
+        instances, depth = self.predict(observation.rgb, pose.horizon, intrinsics)
+        self.last_predicted_depth = depth
+        detections = []
+        for instance in instances:
+            if instance.score < self.min_score:
+                continue
+            lifted = box_of_pixels(np.flatnonzero(instance.mask), depth, pose, intrinsics, self.min_pixels)
+            if lifted is not None:
+                box, pixels = lifted
+                detections.append(Detection(IQUAD_CLASSES[instance.object_class], box, instance.score, pixels))
+        return detections

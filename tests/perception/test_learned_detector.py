@@ -1,0 +1,147 @@
+"""`perception=learned`: the detector reads RGB and the pose only, lifts instances with its
+predicted depth exactly as the GT detector lifts true masks, and refuses bad weights in one
+line naming the command that makes good ones."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+from omegaconf import OmegaConf
+from synthetic_views import intrinsics, render
+from test_networks import perfect_outputs
+from test_perception_training import TINY_NETWORK, synthetic_frames
+
+from hiprl.learning.checkpoint import CheckpointError
+from hiprl.ontology import IQUAD_CLASSES
+from hiprl.perception import Detector, GroundTruthDetector, iquad_class_of_instance
+from hiprl.perception.learned import LearnedDetector
+from hiprl.perception.training import PerceptionTrainingConfig, train_perception
+from hiprl.runner.build import build
+from hiprl.sim.types import AgentPose
+
+POSE = AgentPose(0.0, 0.0, rotation=0, horizon=30)
+TRAIN_COMMAND = "python -m hiprl mode=perception_train"
+
+
+@pytest.fixture(scope="module")
+def weights(tmp_path_factory):
+    """A tiny network fitted to synthetic frames, enough for it to find their objects."""
+    config = PerceptionTrainingConfig(epochs=30, batch_size=4, learning_rate=5e-3, final_learning_rate=5e-4,
+                                      warmup_steps=0, checkpoint_every=1000, log_every=1000, threads=1,
+                                      progress=False, network=TINY_NETWORK)
+    run = tmp_path_factory.mktemp("perception")
+    return train_perception(config, synthetic_frames(8), synthetic_frames(2, seed=1), run).weights
+
+
+def rgb_of(frame: dict[str, torch.Tensor]) -> np.ndarray:
+    return (frame["rgb"].permute(1, 2, 0).numpy() * 255).round().astype(np.uint8)
+
+
+class RgbAndPoseOnly:
+    """An observation that fails the test when anything but its image and pose is read."""
+
+    def __init__(self, rgb: np.ndarray, pose: AgentPose):
+        self._rgb, self._pose = rgb, pose
+
+    @property
+    def rgb(self) -> np.ndarray:
+        return self._rgb
+
+    @property
+    def pose(self) -> AgentPose:
+        return self._pose
+
+    def __getattr__(self, name: str):
+        raise AssertionError(f"the learned detector read observation.{name}")
+
+
+def test_it_detects_from_rgb_and_pose_alone(weights):
+    detector = LearnedDetector(str(weights), image_size=[32, 32], min_score=0.05)
+    assert isinstance(detector, Detector) and detector.modalities == ("rgb",)
+    observation = RgbAndPoseOnly(rgb_of(synthetic_frames(1, seed=5)[0]), POSE)
+    detections = detector.detect(observation, intrinsics(32))
+    assert {d.object_class for d in detections} >= {"Cabinet"}
+    assert all(d.instance_id is None and 0.05 <= d.score <= 1.0 and d.pixels >= 4 for d in detections)
+    assert all(d.object_class in IQUAD_CLASSES[1:] for d in detections)
+    depth = detector.last_predicted_depth
+    assert depth.shape == (32, 32) and depth.dtype == np.float32 and (depth > 0).all()
+    again = detector.detect(observation, intrinsics(32))
+    assert [(d.object_class, d.box, d.score) for d in again] == [(d.object_class, d.box, d.score) for d in detections]
+
+
+def test_an_observation_without_rgb_or_of_another_size_is_a_clear_error(weights):
+    detector = LearnedDetector(str(weights))
+    observation = render({}, POSE, size=32)  # depth and masks, no RGB
+    with pytest.raises(ValueError, match="needs an observation with rgb"):
+        detector.detect(observation, intrinsics(32))
+    observation.rgb = np.zeros((64, 64, 3), dtype=np.uint8)
+    with pytest.raises(ValueError, match=r"weights are for 32x32 RGB images, got an image of shape \(64, 64, 3\)"):
+        detector.detect(observation, intrinsics(64))
+
+
+class PerfectNetwork(torch.nn.Module):
+    """Outputs that reproduce one rendered view's true classes, instances and depth."""
+
+    def __init__(self, observation):
+        super().__init__()
+        names = [iquad_class_of_instance(i) if i else None for i in observation.instance_ids]
+        to_class = torch.tensor([IQUAD_CLASSES.index(name) if name else 0 for name in names])
+        instances = torch.from_numpy(observation.segmentation.astype(np.int64))
+        self.outputs = perfect_outputs(to_class[instances], instances)
+        self.outputs["log_depth"] = torch.from_numpy(np.log(observation.depth))[None, None]
+
+    def forward(self, rgb, floor):
+        return self.outputs
+
+
+def test_boxes_land_where_the_depth_puts_them(weights):
+    scene = {"CounterTop|+00.00|+00.90|+02.00": ((-1.0, 0.0, 1.7), (1.0, 0.9, 2.3)),
+             "Cabinet|-00.50|+00.40|+01.60": ((-0.9, 0.0, 1.6), (-0.1, 0.8, 1.7)),
+             "Cabinet|+00.40|+00.40|+01.60": ((-0.1, 0.0, 1.6), (0.7, 0.8, 1.7)),
+             "Mug|1": ((0.1, 0.9, 1.85), (0.4, 1.2, 2.1))}
+    observation = render(scene, POSE, size=32)
+    observation.rgb = np.zeros((32, 32, 3), dtype=np.uint8)
+    detector = LearnedDetector(str(weights), min_score=0.0)
+    detector.network = PerfectNetwork(observation)
+    learned = sorted(detector.detect(observation, intrinsics(32)), key=lambda d: (d.object_class, d.box.min))
+    truth = sorted(GroundTruthDetector().detect(observation, intrinsics(32)), key=lambda d: (d.object_class, d.box.min))
+    assert [d.object_class for d in truth] == ["Cabinet", "Cabinet", "Mug", "TableTop"]
+    assert [(d.object_class, d.pixels) for d in learned] == [(d.object_class, d.pixels) for d in truth]
+    for mine, true in zip(learned, truth, strict=True):  # the same pixels at the same depth, up to float32
+        np.testing.assert_allclose(mine.box.min, true.box.min, atol=1e-5)
+        np.testing.assert_allclose(mine.box.max, true.box.max, atol=1e-5)
+    np.testing.assert_allclose(detector.last_predicted_depth, observation.depth, rtol=1e-6)
+
+
+def _write(path, contents):
+    torch.save(contents, path)
+    return str(path)
+
+
+def test_bad_weights_fail_at_construction_in_one_line(weights, tmp_path):
+    good = torch.load(weights, weights_only=True)
+    corrupt = tmp_path / "corrupt.pt"
+    corrupt.write_bytes(b"not a torch file")
+    cases = {
+        str(tmp_path / "missing.pt"): "no perception weights at",
+        str(corrupt): "cannot read perception weights",
+        _write(tmp_path / "other.pt", {**good, "format": "hiprl-meta-controller/1"}): "is not a hiprl-perception/1",
+        _write(tmp_path / "classes.pt", {**good, "classes": ["Background", "Mug"]}): "trained for the classes",
+        _write(tmp_path / "layers.pt", {**good, "state_dict": {}}): "does not hold a loadable perception network",
+        _write(tmp_path / "size.pt", {k: v for k, v in good.items() if k != "image_size"}): "does not say the image size",
+    }
+    for path, message in cases.items():
+        with pytest.raises(CheckpointError, match=message) as error:
+            LearnedDetector(path)
+        assert "\n" not in str(error.value) and TRAIN_COMMAND in str(error.value)
+    with pytest.raises(CheckpointError, match="trained on 32x32 images, not 64x64") as error:
+        LearnedDetector(str(weights), image_size=[64, 64])
+    assert TRAIN_COMMAND in str(error.value)
+
+
+def test_the_config_builds_it_and_missing_weights_stop_the_build(weights, tmp_path):
+    node = {"_target_": "hiprl.perception.learned.LearnedDetector", "weights": str(weights), "image_size": [32, 32]}
+    assert isinstance(build(OmegaConf.create(node)), LearnedDetector)
+    with pytest.raises(CheckpointError, match="no perception weights at"):
+        build(OmegaConf.create({**node, "weights": str(tmp_path / "missing.pt")}))

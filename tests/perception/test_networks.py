@@ -1,0 +1,149 @@
+"""The perception network's shapes, size and determinism, and instance extraction: the
+inverse of the instance targets, splitting touching objects of one class at their centres."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+from synthetic_views import intrinsics, render
+
+from hiprl.errors import ConfigError
+from hiprl.ontology import IQUAD_CLASSES
+from hiprl.perception.networks import (
+    PerceptionNetwork,
+    PerceptionNetworkConfig,
+    extract_instances,
+    floor_inverse_depth,
+    fused_for_inference,
+    instance_targets,
+)
+from hiprl.sim.types import HORIZONS, AgentPose
+
+CABINET, MUG = IQUAD_CLASSES.index("Cabinet"), IQUAD_CLASSES.index("Mug")
+TINY = PerceptionNetworkConfig(stem_width=8, stage_widths=(8, 16, 16), stage_blocks=(1, 1, 1), decoder_widths=(16, 8))
+
+
+def perfect_outputs(classes: torch.Tensor, instances: torch.Tensor) -> dict[str, torch.Tensor]:
+    """What a network that got one frame exactly right would output."""
+    centre, offsets, _ = instance_targets(classes, instances, sigma=2.0)
+    logits = torch.nn.functional.one_hot(classes, len(IQUAD_CLASSES)).permute(2, 0, 1).float() * 10.0
+    return {"class_logits": logits[None], "centre": centre[None], "offsets": offsets[None],
+            "log_depth": torch.zeros(1, 1, *classes.shape)}
+
+
+def two_cabinets_and_a_mug() -> tuple[torch.Tensor, torch.Tensor]:
+    """Two cabinet doors side by side (touching, one class) and a mug in front of the left one."""
+    classes = torch.zeros(32, 32, dtype=torch.int64)
+    instances = torch.zeros(32, 32, dtype=torch.int64)
+    classes[8:24, 4:14], instances[8:24, 4:14] = CABINET, 1
+    classes[8:24, 14:24], instances[8:24, 14:24] = CABINET, 2
+    classes[18:22, 6:10], instances[18:22, 6:10] = MUG, 3
+    return classes, instances
+
+
+def test_outputs_have_the_image_size_and_the_class_count():
+    network = PerceptionNetwork(TINY).eval()
+    outputs = network(torch.rand(2, 3, 32, 48), torch.rand(2, 1, 32, 48))
+    assert {name: tuple(value.shape) for name, value in outputs.items()} == {
+        "class_logits": (2, 21, 32, 48), "centre": (2, 1, 32, 48), "offsets": (2, 2, 32, 48),
+        "log_depth": (2, 1, 32, 48)}
+
+
+def test_the_default_network_is_small_and_starts_at_a_typical_depth():
+    network = PerceptionNetwork(PerceptionNetworkConfig()).eval()
+    assert sum(p.numel() for p in network.parameters()) < 1_500_000  # under 6 MB of float32
+    with torch.inference_mode():
+        depth = network(torch.rand(1, 3, 64, 64), torch.rand(1, 1, 64, 64))["log_depth"].exp()
+    torch.testing.assert_close(depth, torch.full_like(depth, 2.0))
+
+
+def test_extraction_inverts_the_targets_and_splits_touching_cabinets():
+    classes, instances = two_cabinets_and_a_mug()
+    found = extract_instances(perfect_outputs(classes, instances))[0]
+    truth = {(CABINET, 1), (CABINET, 2), (MUG, 3)}
+    assert len(found) == 3
+    masks = {(instance.object_class, int(instances[torch.from_numpy(instance.mask)].unique().item()))
+             for instance in found}
+    assert masks == truth
+    for instance in found:
+        identity = instances[torch.from_numpy(instance.mask)][0]
+        np.testing.assert_array_equal(instance.mask, (instances == identity).numpy())
+        assert 0.9 < instance.score <= 1.0
+
+
+def test_a_small_object_whose_centre_was_missed_still_stands_apart():
+    classes, instances = two_cabinets_and_a_mug()
+    outputs = perfect_outputs(classes, instances)
+    outputs["centre"][0, 0, 16:24, 4:12] = 0.0  # the mug's centre peak is gone: it votes for a cabinet's
+    found = extract_instances(outputs, min_pixels=4)[0]
+    assert sorted(instance.object_class for instance in found) == [MUG, CABINET, CABINET]
+
+
+def test_nothing_is_an_instance_without_a_confident_centre_or_object_pixels():
+    classes, instances = two_cabinets_and_a_mug()
+    outputs = perfect_outputs(classes, instances)
+    assert extract_instances({**outputs, "centre": outputs["centre"] * 0.05})[0] == []
+    background = perfect_outputs(torch.zeros_like(classes), torch.zeros_like(instances))
+    assert extract_instances({**background, "centre": outputs["centre"]})[0] == []
+
+
+@pytest.mark.parametrize("horizon", HORIZONS)
+def test_the_geometry_channel_is_the_inverse_depth_of_the_floor(horizon):
+    floor_depth = render({}, AgentPose(0.0, 0.0, rotation=90, horizon=horizon), size=32).depth  # the floor alone
+    channel = floor_inverse_depth(torch.tensor([float(horizon)]), intrinsics(32), 32, 32)[0, 0].numpy()
+    sees_floor = np.isfinite(floor_depth)
+    assert sees_floor.any() == (horizon > -30)  # looking up 30 degrees, the lowest ray is level
+    np.testing.assert_allclose(channel[sees_floor] * floor_depth[sees_floor], 1.0, rtol=1e-4)
+    np.testing.assert_array_equal(channel[~sees_floor], 0.0)
+
+
+def test_flipped_targets_are_the_targets_of_the_flipped_frame():
+    classes, instances = two_cabinets_and_a_mug()
+    centre, offsets, mask = instance_targets(classes, instances, sigma=2.0)
+    flipped_centre, flipped_offsets, flipped_mask = instance_targets(classes.flip(-1), instances.flip(-1), sigma=2.0)
+    torch.testing.assert_close(flipped_centre, centre.flip(-1))
+    torch.testing.assert_close(flipped_mask, mask.flip(-1))
+    torch.testing.assert_close(flipped_offsets, offsets.flip(-1) * torch.tensor([1.0, -1.0])[:, None, None])
+
+
+def test_inference_is_deterministic_and_fusion_keeps_the_outputs():
+    torch.manual_seed(3)
+    first = PerceptionNetwork(TINY)
+    torch.manual_seed(3)
+    second = PerceptionNetwork(TINY)
+    for module in first.modules():  # batch norm statistics as after training, not the identity
+        if isinstance(module, torch.nn.BatchNorm2d):
+            module.running_mean.uniform_(-0.5, 0.5)
+            module.running_var.uniform_(0.5, 2.0)
+    second.load_state_dict(first.state_dict())
+    first.eval()
+    second.eval()
+    image, floor = torch.rand(2, 3, 32, 32), floor_inverse_depth(torch.tensor([0.0, 30.0]), intrinsics(32), 32, 32)
+    with torch.inference_mode():
+        outputs, again = first(image, floor), second(image, floor)
+        fused = fused_for_inference(first)(image.contiguous(memory_format=torch.channels_last),
+                                           floor.contiguous(memory_format=torch.channels_last))
+    for name in outputs:
+        assert torch.equal(outputs[name], again[name])
+        torch.testing.assert_close(fused[name], outputs[name], atol=1e-4, rtol=1e-4)
+    extracted = [[(i.object_class, i.mask.tobytes(), i.score) for i in frame] for frame in extract_instances(outputs)]
+    assert extracted == [[(i.object_class, i.mask.tobytes(), i.score) for i in frame]
+                         for frame in extract_instances(again)]
+
+
+@pytest.mark.parametrize(("values", "message"), [
+    ({"stage_widths": (8, 16), "stage_blocks": (1, 1, 1)}, "stage_blocks has 3 entries, stage_widths 2"),
+    ({"stage_blocks": (1, 0, 1, 1)}, "network.stage_blocks=\\[1, 0, 1, 1\\]: expected positive integers"),
+    ({"decoder_widths": (16,)}, "decoder_widths needs 3 entries"),
+    ({"classes": 1}, "network.classes=1"),
+    ({"initial_depth": 0.0}, "network.initial_depth=0.0: must be positive"),
+])
+def test_bad_network_configs_fail_in_one_line(values, message):
+    with pytest.raises(ConfigError, match=message) as error:
+        PerceptionNetworkConfig(**values)
+    assert "\n" not in str(error.value)
+
+
+def test_the_config_round_trips_through_a_plain_dict():
+    assert PerceptionNetworkConfig.from_dict(TINY.to_dict()) == TINY
