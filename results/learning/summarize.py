@@ -3,8 +3,9 @@ episodes next to Planner Only's, and the training runs' learning curves; and the
 
     python results/learning/summarize.py
 
-Evaluations are runner output directories (`metrics.json`, `episodes.jsonl`):
-Planner Only's are results/table1/<task>_mapped, the others results/learning/eval/<task>/<agent>.
+Evaluations are runner output directories (`metrics.json`, `episodes.jsonl`),
+results/learning/eval/<task>/<agent>, all on the same 200 unseen episodes with Planner Only's
+oracle and Language Only results (eval.reference_from).
 Learning curves are results/learning/curves/<run>.jsonl (and .csv). The figures,
 figures/<task>_learning_curve.png, draw the long from-scratch runs against the levels of
 Planner Only, the scripted hierarchy and Language Only on 200 training episodes
@@ -18,15 +19,13 @@ import math
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-TABLE1 = HERE.parent / "table1"
 #: task -> the runs its learning-curve figure draws
 FIGURE_RUNS = {"iqa": ("iqa_scratch_120k",), "vsp": ("vsp_scratch_120k",)}
 SMOOTH_ROWS = 10  # 200 training episodes per point of the smoothed curve
 AGENTS = {  # directory name -> what the table calls it
     "planner_only": "Planner Only",
     "scripted": "Scripted hierarchy (no learning)",
-    "hiprl_scratch": "HIP-RL, A3C from scratch",
-    "hiprl_clone": "HIP-RL, imitation warm start alone (0 A3C steps)",
+    "hiprl_scratch_120k": "HIP-RL, A3C from scratch (120k steps)",
     "hiprl_warm": "HIP-RL, imitation warm start + A3C",
 }
 
@@ -36,7 +35,7 @@ def _rows(path: Path) -> list[dict]:
 
 
 def _run_dir(task: str, agent: str) -> Path:
-    return TABLE1 / f"{task}_mapped" if agent == "planner_only" else HERE / "eval" / task / agent
+    return HERE / "eval" / task / agent
 
 
 def comparison_table(task: str) -> str:
