@@ -1,0 +1,7 @@
+- task=vsp
+- controller=hiprl
+- controller.checkpoint=outputs/learning/vsp_scratch_120k/checkpoint.pt
+- eval.episodes=200
+- eval.workers=2
+- eval.progress=false
+- eval.reference_from=results/learning/eval_varied/vsp/planner_only
