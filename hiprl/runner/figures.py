@@ -87,7 +87,7 @@ def learning_curve_figure(curves: Sequence[Curve], out: str | Path, levels: Mapp
         if step <= last_step * 1.05:
             for axis in (score_axis, return_axis):
                 axis.axvline(step, color="grey", linestyle=":", linewidth=1.0)
-            score_axis.text(step, 1.0, f" {label}", rotation=90, va="top", ha="right", fontsize=8, color="grey",
+            score_axis.text(step, 0.02, f"{label} ", rotation=90, va="bottom", ha="right", fontsize=8, color="grey",
                             transform=score_axis.get_xaxis_transform())
     score_axis.set(xlabel="hierarchical steps", ylabel=f"training {score_label}", ylim=(0, 1))
     return_axis.set(xlabel="hierarchical steps", ylabel="training return")
