@@ -91,7 +91,7 @@ def learning_curve_figure(curves: Sequence[Curve], out: str | Path, levels: Mapp
                             transform=score_axis.get_xaxis_transform())
     score_axis.set(xlabel="hierarchical steps", ylabel=f"training {score_label}", ylim=(0, 1))
     return_axis.set(xlabel="hierarchical steps", ylabel="training return")
-    score_axis.legend(loc="lower right", fontsize=8)
+    score_axis.legend(loc="upper left", fontsize=8)  # early steps score low: that corner is free
     return_axis.legend(loc="lower right", fontsize=8)
     for axis in (score_axis, return_axis):
         axis.grid(alpha=0.3)
