@@ -1,0 +1,8 @@
+- task=iqa
+- controller=hiprl
+- controller.checkpoint=outputs/learning/iqa_scratch_120k/checkpoint.pt
+- simulator.appearance=uniform
+- eval.episodes=200
+- eval.workers=2
+- eval.progress=false
+- eval.reference_from=results/learning/eval/iqa/planner_only

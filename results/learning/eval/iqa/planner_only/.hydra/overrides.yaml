@@ -1,0 +1,6 @@
+- task=iqa
+- controller=planner_only
+- simulator.appearance=uniform
+- eval.episodes=200
+- eval.workers=2
+- eval.progress=false

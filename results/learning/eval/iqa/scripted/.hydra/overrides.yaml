@@ -1,0 +1,7 @@
+- task=iqa
+- controller=scripted
+- simulator.appearance=uniform
+- eval.episodes=200
+- eval.workers=2
+- eval.progress=false
+- eval.reference_from=results/learning/eval/iqa/planner_only

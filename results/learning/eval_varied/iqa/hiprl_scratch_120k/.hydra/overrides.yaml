@@ -1,0 +1,7 @@
+- task=iqa
+- controller=hiprl
+- controller.checkpoint=outputs/learning/iqa_scratch_120k/checkpoint.pt
+- eval.episodes=200
+- eval.workers=2
+- eval.progress=false
+- eval.reference_from=results/learning/eval_varied/iqa/planner_only

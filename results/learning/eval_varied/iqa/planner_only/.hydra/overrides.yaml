@@ -1,0 +1,5 @@
+- task=iqa
+- controller=planner_only
+- eval.episodes=200
+- eval.workers=2
+- eval.progress=false
