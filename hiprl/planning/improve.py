@@ -142,18 +142,33 @@ class _TourSearch:
     def run(self) -> None:
         while self.checks_left > 0:
             candidates = sorted(self._candidates(), key=lambda c: c[0])
-            for delta, order in candidates:
+            for delta, move in candidates:
                 if self.checks_left <= 0:
                     return
                 self.checks_left -= 1
+                order = self._moved(move)
                 if self._valid(order):
                     self.order, self._saved = order, self._saved - delta
                     break
             else:
                 return
 
+    def _moved(self, move: tuple) -> list[int]:
+        """The order after `move`, one of ("reverse", i, j), ("move", i, j, p, reversed), ("drop", i)."""
+        order = self.order
+        if move[0] == "reverse":
+            _, i, j = move
+            return [*order[:i], *reversed(order[i : j + 1]), *order[j + 1 :]]
+        if move[0] == "move":
+            _, i, j, p, flipped = move
+            rest, block = [*order[:i], *order[j + 1 :]], order[i : j + 1]
+            return [*rest[: p + 1], *(block[::-1] if flipped else block), *rest[p + 1 :]]
+        _, i = move
+        return [*order[:i], *order[i + 1 :]]
+
     def _candidates(self):
-        """(cost change, new order) for every improving neighbour, in a fixed scan order."""
+        """(cost change, move) for every improving neighbour, in a fixed scan order; a move is
+        described, not built (`_moved`), since only the few that get checked need their order."""
         order, edge = self.order, self.edge
         n = len(order)
         at = [*order, None]  # at[n] is "after the last stop"
@@ -169,7 +184,7 @@ class _TourSearch:
                 old = edge(at[i - 1], at[i]) + forward[j] - forward[i] + edge(at[j], at[j + 1])
                 new = edge(at[i - 1], at[j]) + backward[j] - backward[i] + edge(at[i], at[j + 1])
                 if new < old:
-                    found.append((new - old, [*order[:i], *reversed(order[i : j + 1]), *order[j + 1 :]]))
+                    found.append((new - old, ("reverse", i, j)))
         # Move the block i..j (1 to 3 stops) to after stop p, as it is or reversed.
         for length in _BLOCK_LENGTHS:
             for i in range(1, n - length + 1):
@@ -177,7 +192,7 @@ class _TourSearch:
                 inner, inner_reversed = forward[j] - forward[i], backward[j] - backward[i]
                 removed = edge(at[i - 1], at[i]) + edge(at[j], at[j + 1]) - edge(at[i - 1], at[j + 1])
                 rest = [*order[:i], *order[j + 1 :]]
-                block = order[i : j + 1]
+                block = order[i : j + 1]  # read, not copied into candidates
                 for p in range(len(rest)):
                     if p == i - 1:
                         continue
@@ -185,26 +200,19 @@ class _TourSearch:
                     gap = edge(rest[p], after)
                     forward_gain = edge(rest[p], block[0]) + inner + edge(block[-1], after) - gap
                     if forward_gain - inner - removed < 0:
-                        found.append(
-                            (forward_gain - inner - removed, [*rest[: p + 1], *block, *rest[p + 1 :]])
-                        )
+                        found.append((forward_gain - inner - removed, ("move", i, j, p, False)))
                     if length > 1:
                         backward_gain = (
                             edge(rest[p], block[-1]) + inner_reversed + edge(block[0], after) - gap
                         )
                         if backward_gain - inner - removed < 0:
-                            found.append(
-                                (
-                                    backward_gain - inner - removed,
-                                    [*rest[: p + 1], *block[::-1], *rest[p + 1 :]],
-                                )
-                            )
+                            found.append((backward_gain - inner - removed, ("move", i, j, p, True)))
         # Drop stop i and what the plan does there.
         for i in range(1, n):
             ops_cost = sum(op.cost for op in self.stops[order[i]].operators)
             delta = edge(at[i - 1], at[i + 1]) - edge(at[i - 1], at[i]) - edge(at[i], at[i + 1]) - ops_cost
             if delta < 0:
-                found.append((delta, [*order[:i], *order[i + 1 :]]))
+                found.append((delta, ("drop", i)))
         return found
 
     def plan(self, order: list[int] | None = None) -> list[Operator]:
