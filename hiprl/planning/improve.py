@@ -28,11 +28,14 @@ from dataclasses import dataclass
 from itertools import pairwise
 from weakref import WeakKeyDictionary
 
+import numpy as np
+
 from hiprl.planning.sas import Operator, SasTask
 
 #: Plan checks (full executions of a candidate plan) one improvement may spend.
 DEFAULT_MAX_CHECKS = 300
 _BLOCK_LENGTHS = (1, 2, 3)
+_REVERSE, _MOVE, _DROP = 0, 1, 2  # kinds of neighbour
 
 
 @dataclass(frozen=True)
@@ -126,9 +129,10 @@ class _TourSearch:
         self.order = list(range(len(stops)))
         self.checks_left = max_checks
         self._saved = 0
-        # _edges[a][b]: the cost of the move from stop a's end to stop b's start; column n is
-        # "nothing after a" (free).
-        self._edges = [[self._move_cost(a, b) for b in stops] + [0.0] for a in stops]
+        # [a, b]: the cost of the move from stop a's end to stop b's start; column n is "nothing
+        # after a" (free).
+        self._edge_matrix = np.array([[self._move_cost(a, b) for b in stops] + [0.0] for a in stops])
+        self._operator_costs = np.array([float(sum(op.cost for op in stop.operators)) for stop in stops])
 
     def _move_cost(self, a: _Stop, b: _Stop) -> float:
         if a.end == b.start:
@@ -136,84 +140,102 @@ class _TourSearch:
         move = self.route.moves.get((a.end, b.start))
         return float("inf") if move is None else move.cost
 
-    def edge(self, a: int, b: int | None) -> float:
-        return self._edges[a][len(self.stops) if b is None else b]
-
     def run(self) -> None:
         while self.checks_left > 0:
-            candidates = sorted(self._candidates(), key=lambda c: c[0])
-            for delta, move in candidates:
+            with np.errstate(invalid="ignore"):  # inf - inf where no move links two stops: no candidate
+                deltas, moves = self._candidates()
+            for index in np.argsort(deltas, kind="stable"):  # best first; ties in scan order
                 if self.checks_left <= 0:
                     return
                 self.checks_left -= 1
-                order = self._moved(move)
+                order = self._moved(tuple(int(v) for v in moves[index]))
                 if self._valid(order):
-                    self.order, self._saved = order, self._saved - delta
+                    self.order, self._saved = order, self._saved - float(deltas[index])
                     break
             else:
                 return
 
-    def _moved(self, move: tuple) -> list[int]:
-        """The order after `move`, one of ("reverse", i, j), ("move", i, j, p, reversed), ("drop", i)."""
+    def _moved(self, move: tuple[int, ...]) -> list[int]:
+        """The order after `move`: (REVERSE, i, j, ...) reverses stops i..j, (MOVE, i, j, p, flipped)
+        moves them after stop p of the rest (reversed if flipped), (DROP, i, ...) drops stop i."""
         order = self.order
-        if move[0] == "reverse":
-            _, i, j = move
+        kind, i, j, p, flipped = move
+        if kind == _REVERSE:
             return [*order[:i], *reversed(order[i : j + 1]), *order[j + 1 :]]
-        if move[0] == "move":
-            _, i, j, p, flipped = move
+        if kind == _MOVE:
             rest, block = [*order[:i], *order[j + 1 :]], order[i : j + 1]
             return [*rest[: p + 1], *(block[::-1] if flipped else block), *rest[p + 1 :]]
-        _, i = move
         return [*order[:i], *order[i + 1 :]]
 
-    def _candidates(self):
-        """(cost change, move) for every improving neighbour, in a fixed scan order; a move is
-        described, not built (`_moved`), since only the few that get checked need their order."""
-        order, edge = self.order, self.edge
-        n = len(order)
-        at = [*order, None]  # at[n] is "after the last stop"
-        forward = [0.0] * n  # forward[i]: the cost of order[0..i] as travelled
-        backward = [0.0] * n  # backward[i]: the same stops travelled in reverse
-        for i in range(1, n):
-            forward[i] = forward[i - 1] + edge(order[i - 1], order[i])
-            backward[i] = backward[i - 1] + edge(order[i], order[i - 1])
-        found = []
+    def _candidates(self) -> tuple[np.ndarray, np.ndarray]:
+        """(cost changes, moves as rows of `_moved`'s integers) of every improving neighbour, in a
+        fixed scan order: reversals by (i, j), then block moves by length, start and place (as
+        they are, then reversed), then drops. Computed over the edge matrix at once (a tour of a
+        few hundred stops has some 10^5 neighbours); costs are whole numbers, so every sum is
+        exact and the result is the same on any machine."""
+        edges = self._edge_matrix
+        order = np.asarray(self.order)
+        n, after_last = len(order), len(self.stops)
+        at = np.append(order, after_last)  # at[n]: "after the last stop" (a free edge)
+        forward = np.concatenate([[0.0], np.cumsum(edges[order[:-1], order[1:]])])
+        backward = np.concatenate([[0.0], np.cumsum(edges[order[1:], order[:-1]])])
+        deltas, moves = [], []
+
+        def keep(delta: np.ndarray, kind: int, *fields) -> None:
+            wanted = delta < 0
+            if wanted.any():
+                columns = [np.broadcast_to(np.asarray(v), delta.shape)[wanted] for v in (kind, *fields)]
+                deltas.append(delta[wanted])
+                moves.append(np.stack(columns, axis=1))
+
         # Reverse the block i..j.
-        for i in range(1, n - 1):
-            for j in range(i + 1, n):
-                old = edge(at[i - 1], at[i]) + forward[j] - forward[i] + edge(at[j], at[j + 1])
-                new = edge(at[i - 1], at[j]) + backward[j] - backward[i] + edge(at[i], at[j + 1])
-                if new < old:
-                    found.append((new - old, ("reverse", i, j)))
-        # Move the block i..j (1 to 3 stops) to after stop p, as it is or reversed.
+        i, j = np.triu_indices(n, k=1)
+        i, j = i[i >= 1], j[i >= 1]
+        old = edges[at[i - 1], at[i]] + forward[j] - forward[i] + edges[at[j], at[j + 1]]
+        new = edges[at[i - 1], at[j]] + backward[j] - backward[i] + edges[at[i], at[j + 1]]
+        keep(np.where(new < old, new - old, 0.0), _REVERSE, i, j, 0, 0)
+        # Move the block i..j (1 to 3 stops) to after place p of the rest, as it is or reversed:
+        # every (start, place) pair of one length at once.
         for length in _BLOCK_LENGTHS:
-            for i in range(1, n - length + 1):
-                j = i + length - 1
-                inner, inner_reversed = forward[j] - forward[i], backward[j] - backward[i]
-                removed = edge(at[i - 1], at[i]) + edge(at[j], at[j + 1]) - edge(at[i - 1], at[j + 1])
-                rest = [*order[:i], *order[j + 1 :]]
-                block = order[i : j + 1]  # read, not copied into candidates
-                for p in range(len(rest)):
-                    if p == i - 1:
-                        continue
-                    after = rest[p + 1] if p + 1 < len(rest) else None
-                    gap = edge(rest[p], after)
-                    forward_gain = edge(rest[p], block[0]) + inner + edge(block[-1], after) - gap
-                    if forward_gain - inner - removed < 0:
-                        found.append((forward_gain - inner - removed, ("move", i, j, p, False)))
-                    if length > 1:
-                        backward_gain = (
-                            edge(rest[p], block[-1]) + inner_reversed + edge(block[0], after) - gap
-                        )
-                        if backward_gain - inner - removed < 0:
-                            found.append((backward_gain - inner - removed, ("move", i, j, p, True)))
+            if n - length < 1:
+                continue
+            starts = np.arange(1, n - length + 1)
+            ends = starts + length - 1
+            inner = forward[ends] - forward[starts]
+            inner_reversed = backward[ends] - backward[starts]
+            removed = edges[at[starts - 1], at[starts]] + edges[at[ends], at[ends + 1]] - edges[at[starts - 1], at[ends + 1]]
+            places = np.arange(n - length)
+            # rest[s, p]: the p-th stop once the block starting at starts[s] is taken out.
+            index = places[None, :] + np.where(places[None, :] >= starts[:, None], length, 0)
+            rest = order[index]
+            after = np.where(places[None, :] + 1 < n - length,
+                             order[np.minimum(index + 1 + np.where(places[None, :] + 1 == starts[:, None], length, 0), n - 1)],
+                             after_last)
+            gap = edges[rest, after]
+            first, last = order[starts][:, None], order[ends][:, None]
+            inner, inner_reversed, removed = inner[:, None], inner_reversed[:, None], removed[:, None]
+            as_is = edges[rest, first] + inner + edges[last, after] - gap - inner - removed
+            skip = places[None, :] == starts[:, None] - 1  # putting it back where it was
+            as_is = np.where(skip, 0.0, as_is)
+            s_index = np.broadcast_to(starts[:, None], as_is.shape)
+            e_index = np.broadcast_to(ends[:, None], as_is.shape)
+            p_index = np.broadcast_to(places[None, :], as_is.shape)
+            if length == 1:
+                keep(as_is.ravel(), _MOVE, s_index.ravel(), e_index.ravel(), p_index.ravel(), 0)
+                continue
+            flipped = edges[rest, last] + inner_reversed + edges[first, after] - gap - inner - removed
+            flipped = np.where(skip, 0.0, flipped)
+            both = np.stack([as_is, flipped], axis=2)  # scan order: as it is, then reversed
+            keep(both.ravel(), _MOVE, np.repeat(s_index.ravel(), 2), np.repeat(e_index.ravel(), 2),
+                 np.repeat(p_index.ravel(), 2), np.tile([0, 1], as_is.size))
         # Drop stop i and what the plan does there.
-        for i in range(1, n):
-            ops_cost = sum(op.cost for op in self.stops[order[i]].operators)
-            delta = edge(at[i - 1], at[i + 1]) - edge(at[i - 1], at[i]) - edge(at[i], at[i + 1]) - ops_cost
-            if delta < 0:
-                found.append((delta, ("drop", i)))
-        return found
+        i = np.arange(1, n)
+        drop = (edges[at[i - 1], at[i + 1]] - edges[at[i - 1], at[i]] - edges[at[i], at[i + 1]]
+                - self._operator_costs[order[i]])
+        keep(drop, _DROP, i, 0, 0, 0)
+        if not deltas:
+            return np.zeros(0), np.zeros((0, 5), dtype=np.int64)
+        return np.concatenate(deltas), np.concatenate(moves)
 
     def plan(self, order: list[int] | None = None) -> list[Operator]:
         order = self.order if order is None else order
