@@ -20,6 +20,7 @@ import functools
 import re
 from collections.abc import Iterable
 
+from hiprl.planning.pddl import typed_names
 from hiprl.planning.sexpr import Atom, PddlError, SExpr, SList, parse
 
 #: One fact of `:init`: a numeric assignment `(= (f a b) 3)` whole, or an atom.
@@ -61,18 +62,8 @@ def _domain_facts(domain: str) -> tuple[dict[str, str], dict[str, str], frozense
 
 
 def _typed(items: Iterable[SExpr]) -> dict[str, str]:
-    """name -> type of a typed list "a b - t c" (`object` where no type is given)."""
-    names = [item.text for item in items if isinstance(item, Atom)]
-    typed, pending, index = {}, [], 0
-    while index < len(names):
-        if names[index] == "-" and index + 1 < len(names):
-            typed.update(dict.fromkeys(pending, names[index + 1]))
-            pending, index = [], index + 2
-        else:
-            pending.append(names[index])
-            index += 1
-    typed.update(dict.fromkeys(pending, "object"))
-    return typed
+    """name -> type of a typed list's atoms (`object` where no type is given)."""
+    return dict(typed_names([item.text for item in items if isinstance(item, Atom)]))
 
 
 def _section(text: str, key: str) -> str | None:

@@ -157,14 +157,14 @@ def _already_normal(text: str) -> bool:
         return False
     names = [
         name
-        for name, _ in _typed_names(
+        for name, _ in typed_names(
             lowered[starts[1] + len("(:objects") : lowered.find(")", starts[1])].split()
         )
     ]
     return len(names) == len(set(names))
 
 
-def _typed_names(tokens: list[str]) -> list[tuple[str, str]]:
+def typed_names(tokens: list[str]) -> list[tuple[str, str]]:
     """(name, type) of a typed list "a b - t c" ("object" where no type is given)."""
     typed, pending, index = [], [], 0
     while index < len(tokens):
@@ -184,7 +184,7 @@ def _unique_objects(objects: SList, source: str) -> SList:
     if any(isinstance(item, SList) for item in objects[1:]):
         return objects  # e.g. (either ...) types: left for the planner to judge
     seen: dict[str, str] = {}
-    for name, type_name in _typed_names([atom.text for atom in objects[1:]]):
+    for name, type_name in typed_names([atom.text for atom in objects[1:]]):
         if seen.setdefault(name, type_name) != type_name:
             raise PddlError(
                 source, objects.line, f"object {name} declared as both {seen[name]} and {type_name}"
