@@ -85,8 +85,11 @@ def _section(text: str, key: str) -> str | None:
 def goal_holds_initially(domain: str, problem: str) -> bool | None:
     """True or False when the goal's truth in the initial state is certain; None otherwise."""
     facts = _domain_facts(domain)
-    goal_text, init_text = _section(problem, ":goal"), _section(problem, ":init")
-    if facts is None or goal_text is None or init_text is None:
+    # A normalised problem's sections come in order, so :init ends where :goal starts: no need to
+    # match the parentheses of its thousands of facts.
+    init_start, goal_start = problem.find("(:init"), problem.find("(:goal")
+    goal_text = _section(problem, ":goal")
+    if facts is None or goal_text is None or not 0 <= init_start < goal_start:
         return None
     parents, constants, predicates = facts
     objects_text = _section(problem, ":objects")
@@ -97,9 +100,10 @@ def goal_holds_initially(domain: str, problem: str) -> bool | None:
             declared.update(_typed(parse(objects_text, "<objects>")[1:]))
     except PddlError:
         return None
+    init_text = problem[init_start + len("(:init") : goal_start]
     if len(goal) != 2 or "(not" in init_text:
         return None
-    init = {tuple(fact[1:-1].split()) for fact in INIT_FACT.findall(init_text, len("(:init"))
+    init = {tuple(fact[1:-1].split()) for fact in INIT_FACT.findall(init_text)
             if not fact.startswith("(=")}
     evaluator = _Evaluator(init, declared, parents, predicates)
     try:
