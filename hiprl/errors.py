@@ -12,7 +12,3 @@ class HiprlError(Exception):
 
 class ConfigError(HiprlError, ValueError):
     """A configuration value is invalid, unknown or refers to something missing."""
-
-
-class ComponentUnavailable(ConfigError):
-    """A configured component exists in the interface but cannot be built yet."""

@@ -1,4 +1,14 @@
-# Detector and depth networks trained on the training rooms: not available yet.
-_target_: hiprl.runner.components.unavailable
-component: perception=learned
-reason: the learned detector and depth networks have not been trained yet; use perception=gt
+# Objects and depth predicted from RGB alone by the network trained on the training rooms
+# (hiprl.perception.learned). It asks the simulator for RGB only; its depth also feeds the
+# Navigator's map. checkpoint: null loads the weights shipped in the package, made by
+#   python -m hiprl mode=dataset
+#   python -m hiprl mode=perception_train hydra.run.dir=outputs/perception/train
+# (benchmarks/perception/README.md measures them).
+_target_: hiprl.perception.learned.LearnedDetector
+checkpoint: null              # a perception.pt from mode=perception_train; null: the shipped weights
+image_size: ["${simulator.height}", "${simulator.width}"]  # the weights must be for the simulator's size
+min_pixels: 4                 # instances smaller than this say little about where they are
+min_score: 0.2                # centre confidence times class probability
+centre_threshold: 0.1         # heatmap peaks below this start no instance
+centre_kernel: 3              # pixels: the peak-finding window (odd)
+max_centres: 32               # instances per frame at most

@@ -58,16 +58,19 @@ class Actor:
             self.seconds[activity] += time.perf_counter() - start
 
     def reset(self, seed: int) -> Observation:
+        """Start the episode; nothing is rendered (the first look asks for what it needs)."""
         with self.timed("simulator"):
-            self.observation = self.sim.reset(seed=seed)
+            self.observation = self.sim.reset(seed=seed, modalities=())
         return self.observation
 
-    def step(self, name: str, object_id: str | None = None, modalities: Sequence[str] = ()) -> StepResult:
+    def step(self, name: str, object_id: str | None = None, modalities: Sequence[str] = (),
+             point: tuple[float, float] | None = None) -> StepResult:
+        """One primitive action; an interaction names its target by `object_id` or by image `point`."""
         if self.steps >= self.budget:
             raise BudgetExhausted(f"step budget of {self.budget} primitive actions spent")
         self.steps += 1
         with self.timed("simulator"):
-            result = self.sim.step(Action(name, object_id), modalities=tuple(modalities))
+            result = self.sim.step(Action(name, object_id, point), modalities=tuple(modalities))
         self.observation = result.observation
         return result
 

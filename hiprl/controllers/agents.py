@@ -29,7 +29,7 @@ from hiprl.controllers.observer import Observer
 from hiprl.controllers.planner import PlannerController, PlannerResult
 from hiprl.controllers.scanner import SCAN_HORIZONS, scan_stops
 from hiprl.knowledge import Box3D, Goal, GridFrame, KnowledgeState, KnowledgeView
-from hiprl.perception import DetectionFusion, Detector, GroundTruthDetector
+from hiprl.perception import DetectionFusion, Detector, GroundTruthDetector, depth_estimator_of
 from hiprl.planning import DOMAIN_PATH, Planner, get_planner, load_domain
 
 DEFAULT_MAX_STEPS = 1000
@@ -80,7 +80,8 @@ class EpisodeControllers:
         self.goal_writer = self.knowledge.claim_goal()
         self.goal_writer.set(self.goal)
         self.navigator = Navigator(view, self.knowledge.claim_space(), self.actor, navigation, sim.intrinsics,
-                                   true_grid=None if navigation.mapped else frame.grid_of_cells(layout.floor))
+                                   true_grid=None if navigation.mapped else frame.grid_of_cells(layout.floor),
+                                   depth=depth_estimator_of(detector))
         fusion = DetectionFusion(view, self.knowledge.claim_detections(), merge_iou=merge_iou,
                                  interaction_poses={r.object_id: r.opening_pose for r in layout.receptacles})
         if receptacles_known:

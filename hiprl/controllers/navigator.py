@@ -6,9 +6,11 @@ anywhere), builds the map from depth as it moves, and replans when a
 MoveAhead is blocked (the cell ahead becomes occupied) or when the map shows
 its path crossing an obstacle.
 
-Depth is asked for at a navigation step only while the path ahead crosses
-cells not yet mapped (rendering it costs more than the step itself); the
-detector's views are mapped too.
+Depth is the agent's own (`DepthEstimator`): the depth camera's with GT
+perception, the learned detector's prediction from RGB with learned
+perception. It is asked for at a navigation step only while the path ahead
+crosses cells not yet mapped (rendering it costs more than the step itself);
+the detector's views are mapped too.
 
 Mapping from depth: pixels are backprojected to the world; points near floor
 height make their cell free, points between `obstacle_min_height` and
@@ -26,6 +28,7 @@ import numpy as np
 from hiprl.controllers.acting import Actor
 from hiprl.controllers.search import AHEAD, UNREACHABLE, State, astar, heading_of, step_distances
 from hiprl.knowledge import FREE, OCCUPIED, UNKNOWN, KnowledgeView, SpaceWriter
+from hiprl.perception.detector import DepthEstimator, SensorDepth
 from hiprl.perception.geometry import Intrinsics, backproject
 from hiprl.sim.types import HORIZONS, AgentPose, Observation
 
@@ -72,15 +75,16 @@ def _horizon_steps(a: int, b: int) -> int:
 
 
 class Navigator:
-    """Owns the space section: the map, coverage and visited poses."""
+    """Owns the space section: the map, coverage and visited poses, mapped from `depth`'s images."""
 
     def __init__(self, view: KnowledgeView, writer: SpaceWriter, actor: Actor, config: NavigationConfig,
-                 intrinsics: Intrinsics, true_grid: np.ndarray | None = None):
+                 intrinsics: Intrinsics, true_grid: np.ndarray | None = None, depth: DepthEstimator | None = None):
         self.view = view
         self.writer = writer
         self.actor = actor
         self.config = config
         self.intrinsics = intrinsics
+        self.depth = depth if depth is not None else SensorDepth()
         if not config.mapped:
             if true_grid is None:
                 raise ValueError("navigation=gt needs the true grid")
@@ -112,15 +116,16 @@ class Navigator:
     # --- perception of free space -------------------------------------------------
 
     def observe(self, observation: Observation) -> None:
-        """Update the map (mapped mode) and coverage from an observation's depth."""
+        """Update the map (mapped mode) and coverage from the depth of an observation's view."""
         pose = observation.pose
         if self.frame.contains(pose.cell):
             a, b = self.frame.index(pose.cell)
             self.writer.mark(np.array([a]), np.array([b]), FREE)
-        if observation.depth is None:
+        depth = self.depth.depth(observation, self.intrinsics)
+        if depth is None:
             return
         stride = self.config.depth_stride
-        depth = observation.depth[::stride, ::stride]
+        depth = depth[::stride, ::stride]
         rows, cols = np.nonzero(np.isfinite(depth) & (depth > 0) & (depth <= self.config.max_range))
         points = backproject(rows * stride, cols * stride, depth[rows, cols], pose, self.intrinsics)
         # A surface seen belongs to the cell behind it: nudge points away from the camera, so
@@ -188,7 +193,7 @@ class Navigator:
                 before = self.actor.pose
                 # Depth is costly to render: ask for it only while the way ahead is not yet mapped.
                 looking = self.config.mapped and self._crosses_unknown(path[index:])
-                result = self.actor.step(action, modalities=("depth",) if looking else ())
+                result = self.actor.step(action, modalities=self.depth.depth_modalities if looking else ())
                 if not result.success:
                     if action != "MoveAhead":
                         return False, result.error

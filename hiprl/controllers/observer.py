@@ -5,26 +5,57 @@ from __future__ import annotations
 
 from hiprl.controllers.acting import Actor
 from hiprl.controllers.navigator import Navigator
-from hiprl.perception import DetectionFusion, Detector, FusionResult
+from hiprl.knowledge import Box3D
+from hiprl.perception import Detection, DetectionFusion, Detector, FusionResult
 
 
 class Observer:
-    """Renders what the detector needs, detects, and hands the view to the
-    detections section (through its fusion) and to the Navigator's map."""
+    """Renders what the detector and the agent's depth need, detects, and hands the view to
+    the detections section (through its fusion) and to the Navigator's map.
 
-    def __init__(self, actor: Actor, detector: Detector, fusion: DetectionFusion, navigator: Navigator):
+    It keeps the detections of the last view, so that an interaction can name its target the
+    way AI2-THOR's image-point interactions do: by a point the detector put on it.
+    """
+
+    def __init__(self, actor: Actor, detector: Detector, fusion: DetectionFusion, navigator: Navigator,
+                 min_target_overlap: float = 0.5):
+        if not 0.0 < min_target_overlap <= 1.0:
+            raise ValueError(f"min_target_overlap must be in (0, 1], got {min_target_overlap}")
         self.actor = actor
         self.detector = detector
         self.fusion = fusion
         self.navigator = navigator
-        self.modalities = tuple(dict.fromkeys(tuple(detector.modalities) + ("depth",)))
+        self.min_target_overlap = min_target_overlap
+        self.modalities = tuple(dict.fromkeys(tuple(detector.modalities) + tuple(navigator.depth.depth_modalities)))
         self.calls = 0
+        self._view: tuple[int, list[Detection]] | None = None  # (actor steps when seen, its detections)
 
     def look(self) -> FusionResult:
         observation = self.actor.observe(self.modalities)
         self.calls += 1
         with self.actor.timed("detection"):
-            result = self.fusion.integrate(self.detector.detect(observation, self.navigator.intrinsics))
+            detections = self.detector.detect(observation, self.navigator.intrinsics)
+            result = self.fusion.integrate(detections)
+        self._view = (self.actor.steps, detections)
         with self.actor.timed("mapping"):
             self.navigator.observe(observation)
         return result
+
+    def point_at(self, object_class: str, box: Box3D) -> tuple[float, float] | None:
+        """The image point of the current view's detection of a believed object (class and
+        world box): the detection of that class with the largest share of its box inside
+        `box`, at least `min_target_overlap`; None when the view shows none. Looks again
+        (a free render) when an action has been taken since the last look."""
+        if self._view is None or self._view[0] != self.actor.steps:
+            self.look()
+        extent = self.fusion.min_extent
+        believed = box.padded(extent)
+        best, best_overlap = None, self.min_target_overlap
+        for detection in self._view[1]:
+            if detection.object_class != object_class or detection.point is None:
+                continue
+            seen = detection.box.padded(extent)
+            overlap = seen.intersection_volume(believed) / seen.volume
+            if overlap >= best_overlap:
+                best, best_overlap = detection, overlap
+        return best.point if best is not None else None

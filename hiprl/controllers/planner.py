@@ -41,7 +41,6 @@ from hiprl.controllers.observer import Observer
 from hiprl.controllers.search import UNREACHABLE
 from hiprl.knowledge import FREE, Goal, InteractionWriter, KnowledgeView, KnownObject, KnownReceptacle
 from hiprl.ontology import can_contain
-from hiprl.perception import instance_in_box
 from hiprl.planning import (
     CloseObject,
     GotoLocation,
@@ -223,13 +222,14 @@ class PlannerController:
 
     # --- acting -------------------------------------------------------------------------
 
-    def _target_id(self, record) -> str | None:
-        """The simulator id to act on: the detector's, or else what the current view shows
-        inside the record's box (a learned detector knows no ids)."""
+    def _target(self, record, record_class: str) -> dict | None:
+        """How an interaction names a record's object: by the detector's id when it knows one
+        (GT), else by the image point of the current view's detection of it (a learned
+        detector knows no ids); None when the view shows nothing of it."""
         if record.instance_id is not None:
-            return record.instance_id
-        observation = self.actor.observe(("segmentation",))
-        return instance_in_box(observation, record.box, self.navigator.intrinsics)
+            return {"object_id": record.instance_id}
+        point = self.observer.point_at(record_class, record.box)
+        return {"point": point} if point is not None else None
 
     def _execute(self, action, plan: _Plan) -> bool:
         """Carry out one plan action; update the interaction section as the domain says."""
@@ -249,12 +249,12 @@ class PlannerController:
             return result.arrived
         if isinstance(action, (OpenObject, CloseObject, PutObject)):
             known = self.view.receptacle(action.receptacle)
-            target = self._target_id(known.record)
+            target = self._target(known.record, known.receptacle_class)
             if target is None:
                 self.writer.set_status(action.receptacle, unreachable=True)
                 self._failure = "nothing of it in view to act on"
                 return False
-            step = self.actor.step(type(action).__name__, target)
+            step = self.actor.step(type(action).__name__, **target)
             self._failure = step.error
             if isinstance(action, OpenObject) and step.success:
                 self.writer.set_status(action.receptacle, opened=True, checked=True)
@@ -271,12 +271,12 @@ class PlannerController:
             return step.success
         if isinstance(action, PickupObject):
             known = self.view.object(action.obj)
-            target = self._target_id(known.record)
+            target = self._target(known.record, known.object_class)
             if target is None:
                 self.writer.abandon_object(action.obj)
                 self._failure = "nothing of it in view to act on"
                 return False
-            step = self.actor.step("PickupObject", target)
+            step = self.actor.step("PickupObject", **target)
             self._failure = step.error
             if step.success:
                 self.writer.pick_up(action.obj)

@@ -1,22 +1,32 @@
-"""Object detection: per-view 3D detections (GT now, learned later) and their fusion over time."""
+"""Object detection: per-view 3D detections (GT or learned from RGB), the agent's depth, and
+the detections' fusion over time."""
 
-from hiprl.perception.detector import Detection, Detector, GroundTruthDetector, iquad_class_of_instance
+from importlib import import_module
+
+from hiprl.perception.detector import (
+    DepthEstimator,
+    Detection,
+    Detector,
+    GroundTruthDetector,
+    SensorDepth,
+    depth_estimator_of,
+    iquad_class_of_instance,
+)
 from hiprl.perception.fusion import DetectionFusion, FusionResult
-from hiprl.perception.geometry import Intrinsics, backproject, camera_axes, instance_in_box, project
+from hiprl.perception.geometry import Intrinsics, backproject, camera_axes, project
 
-#: Names of hiprl.perception.dataset, imported on first use: it needs torch, the rest of the package does not.
-_DATASET_NAMES = ("FrameDataset", "open_dataset")
+#: Names imported on first use, by module: they need torch, the rest of the package does not.
+_LAZY_NAMES = {"FrameDataset": "dataset", "open_dataset": "dataset", "LearnedDetector": "learned"}
 
 
 def __getattr__(name: str):
-    if name in _DATASET_NAMES:
-        from hiprl.perception import dataset
-
-        return getattr(dataset, name)
+    if name in _LAZY_NAMES:
+        return getattr(import_module(f"hiprl.perception.{_LAZY_NAMES[name]}"), name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 __all__ = [
+    "DepthEstimator",
     "Detection",
     "DetectionFusion",
     "Detector",
@@ -24,9 +34,11 @@ __all__ = [
     "FusionResult",
     "GroundTruthDetector",
     "Intrinsics",
+    "LearnedDetector",
+    "SensorDepth",
     "backproject",
     "camera_axes",
-    "instance_in_box",
+    "depth_estimator_of",
     "iquad_class_of_instance",
     "open_dataset",
     "project",

@@ -27,7 +27,9 @@ class Detection:
     `object_class` is an IQUAD class (small object or receptacle);
     `instance_id` is the simulator's id when the detector knows it (GT does,
     a learned detector does not), which lets fusion tell two touching objects
-    apart and lets interactions name their target.
+    apart and lets interactions name their target. `point` is an image point
+    (x, y in [0, 1], x rightwards, y downwards) on the detection's own pixels,
+    the one nearest their mean: what an interaction names when no id is known.
     """
 
     object_class: str
@@ -35,6 +37,7 @@ class Detection:
     score: float
     pixels: int
     instance_id: str | None = None
+    point: tuple[float, float] | None = None
 
     @property
     def is_receptacle(self) -> bool:
@@ -49,6 +52,34 @@ class Detector(Protocol):
     def detect(self, observation: Observation, intrinsics: Intrinsics) -> list[Detection]: ...
 
 
+@runtime_checkable
+class DepthEstimator(Protocol):
+    """Where the agent's depth comes from, for its free-space map and coverage: a depth
+    camera (`SensorDepth`) or a network's prediction from RGB (the learned detector)."""
+
+    #: the observation modalities `depth` needs
+    depth_modalities: tuple[str, ...]
+
+    def depth(self, observation: Observation, intrinsics: Intrinsics) -> np.ndarray | None:
+        """(H, W) float32 z-depth in metres of the observation's view; None when it has none."""
+        ...
+
+
+@dataclass(frozen=True)
+class SensorDepth:
+    """The simulator's depth image, as a depth camera gives it (`perception=gt`)."""
+
+    depth_modalities: tuple[str, ...] = ("depth",)
+
+    def depth(self, observation: Observation, intrinsics: Intrinsics) -> np.ndarray | None:
+        return observation.depth
+
+
+def depth_estimator_of(detector: Detector) -> DepthEstimator:
+    """The detector itself when it predicts depth (one network run gives both), else the sensor's."""
+    return detector if isinstance(detector, DepthEstimator) else SensorDepth()
+
+
 def iquad_class_of_instance(instance_id: str) -> str | None:
     """IQUAD class of a simulator id ("Cabinet|+00.68|+02.02|-02.46", "Mug|1"), None if outside IQUAD."""
     name = instance_id.split("|", 1)[0]
@@ -58,17 +89,22 @@ def iquad_class_of_instance(instance_id: str) -> str | None:
 
 
 def box_of_pixels(pixels: np.ndarray, depth: np.ndarray, pose: AgentPose, intrinsics: Intrinsics,
-                  min_pixels: int) -> tuple[Box3D, int] | None:
+                  min_pixels: int) -> tuple[Box3D, int, tuple[float, float]] | None:
     """The world-frame box around an object's pixels (flat indices into the (H, W) `depth`
-    image) and how many pixels made it; only pixels with a valid depth count, and fewer
-    than `min_pixels` of them make no box (a sliver says little about where it is)."""
+    image), how many pixels made it and the image point (x, y in [0, 1]) of the one nearest
+    their mean; only pixels with a valid depth count, and fewer than `min_pixels` of them
+    make no box (a sliver says little about where it is)."""
     values = depth.ravel()[pixels]
     valid = np.isfinite(values) & (values > 0)
     pixels, values = pixels[valid], values[valid]
     if len(pixels) < min_pixels:
         return None
-    width = depth.shape[1]
-    return Box3D.around(backproject(pixels // width, pixels % width, values, pose, intrinsics)), len(pixels)
+    height, width = depth.shape
+    rows, cols = pixels // width, pixels % width
+    # The pixel nearest the mean lies on the object even when its outline is not convex.
+    nearest = int(np.argmin((rows - rows.mean()) ** 2 + (cols - cols.mean()) ** 2))
+    point = ((cols[nearest] + 0.5) / width, (rows[nearest] + 0.5) / height)
+    return Box3D.around(backproject(rows, cols, values, pose, intrinsics)), len(pixels), point
 
 
 @dataclass
@@ -106,6 +142,6 @@ class GroundTruthDetector:
             lifted = box_of_pixels(order[starts[index]:starts[index + 1]], observation.depth, observation.pose,
                                    intrinsics, self.min_pixels)
             if lifted is not None:
-                box, pixels = lifted
-                detections.append(Detection(object_class, box, 1.0, pixels, instance_id))
+                box, pixels, point = lifted
+                detections.append(Detection(object_class, box, 1.0, pixels, instance_id, point))
         return detections

@@ -46,24 +46,3 @@ def project(points: np.ndarray, pose: AgentPose, intrinsics: Intrinsics) -> tupl
     cols = rel @ right / depth * fx + cx - 0.5
     rows = -(rel @ up) / depth * fy + cy - 0.5
     return rows, cols, depth
-
-
-def instance_in_box(observation, box, intrinsics: Intrinsics) -> str | None:
-    """The simulator id of what the image shows most of inside a world box's outline:
-    how an agent without instance ids names what it acts on, as AI2-THOR's
-    interactions at an image point do. None when the box is out of view."""
-    if observation.segmentation is None:
-        raise ValueError("picking an instance needs the observation's segmentation")
-    corners = np.array([[x, y, z] for x in (box.min[0], box.max[0]) for y in (box.min[1], box.max[1])
-                        for z in (box.min[2], box.max[2])])
-    rows, cols, depth = project(corners, observation.pose, intrinsics)
-    if (depth <= 0).any():
-        return None
-    height, width = observation.segmentation.shape
-    r0, r1 = int(max(np.floor(rows.min()), 0)), int(min(np.ceil(rows.max()) + 1, height))
-    c0, c1 = int(max(np.floor(cols.min()), 0)), int(min(np.ceil(cols.max()) + 1, width))
-    labels = observation.segmentation[r0:r1, c0:c1].ravel()
-    labels = labels[labels > 0]
-    if labels.size == 0:
-        return None
-    return observation.instance_ids[int(np.bincount(labels).argmax())] or None

@@ -5,8 +5,9 @@ else (no masks, depth, ids or metadata from the simulator). One network
 (`hiprl.perception.networks`) predicts per-pixel classes, instance centres
 and metric depth from the image and the camera's pitch; instances are lifted to world boxes with the predicted
 depth exactly as the GT detector lifts its masks with the true depth
-(`box_of_pixels`). The predicted depth of the last frame stays available as
-`last_predicted_depth`, for a free-space map built without GT depth.
+(`box_of_pixels`). The same prediction is the agent's depth (`depth`, the
+`DepthEstimator` protocol): the Navigator maps free space from it, so nothing
+the agent knows comes from the simulator's depth camera.
 
 Weights are a self-describing torch file (`WEIGHTS_FORMAT`) written by
 `python -m hiprl mode=perception_train`; they carry the class list and image
@@ -51,7 +52,7 @@ def load_perception_weights(path: str | Path,
     another format, for other classes or (when `image_size` is given) another image size."""
     path = Path(path)
     how = (f"make weights with `{DATASET_COMMAND}` then `{TRAIN_COMMAND}`, and copy its perception.pt to "
-           f"{DEFAULT_WEIGHTS} or name it with perception.weights=PATH")
+           f"{DEFAULT_WEIGHTS} or name it with perception.checkpoint=PATH")
     contents = read_checkpoint(path, WEIGHTS_FORMAT, how, what="perception weights", weights_only=True)
     if list(contents.get("classes", ())) != list(IQUAD_CLASSES):
         raise CheckpointError(f"{path} was trained for the classes {list(contents.get('classes', ()))}, "
@@ -77,7 +78,7 @@ def load_perception_weights(path: str | Path,
 class LearnedDetector:
     """Detections from RGB and pose: the trained network's instances lifted with its depth.
 
-    `weights`: the file to load (default: the weights shipped in the package).
+    `checkpoint`: the weights file to load (default: the weights shipped in the package).
     `image_size`: (height, width) the simulator renders; the weights must be
     for that size. Instances below `min_score` (centre confidence times class
     probability) or `min_pixels` pixels are dropped; `centre_threshold`,
@@ -86,8 +87,9 @@ class LearnedDetector:
     """
 
     modalities: tuple[str, ...] = ("rgb",)
+    depth_modalities: tuple[str, ...] = ("rgb",)
 
-    def __init__(self, weights: str | None = None, image_size: Sequence[int] | None = None, min_pixels: int = 4,
+    def __init__(self, checkpoint: str | None = None, image_size: Sequence[int] | None = None, min_pixels: int = 4,
                  min_score: float = 0.2, centre_threshold: float = 0.1, centre_kernel: int = 3,
                  max_centres: int = 32):
         if min_pixels < 1:
@@ -98,14 +100,15 @@ class LearnedDetector:
             raise ValueError(f"centre_kernel must be an odd number of pixels, got {centre_kernel}")
         if max_centres < 1:
             raise ValueError(f"max_centres must be at least 1, got {max_centres}")
-        self.weights = Path(weights) if weights is not None else DEFAULT_WEIGHTS
-        network, contents = load_perception_weights(self.weights, image_size)
+        self.checkpoint = Path(checkpoint) if checkpoint is not None else DEFAULT_WEIGHTS
+        network, contents = load_perception_weights(self.checkpoint, image_size)
         self.network = fused_for_inference(network)
         self.image_size: tuple[int, int] = tuple(contents["image_size"])
         self.min_pixels, self.min_score = min_pixels, min_score
         self.centre_threshold, self.centre_kernel, self.max_centres = centre_threshold, centre_kernel, max_centres
-        #: (H, W) float32 z-depth in metres predicted for the last frame `detect` saw; None before the first
-        self.last_predicted_depth: np.ndarray | None = None
+        # The last observation seen and its prediction: the Observer asks for detections and
+        # the Navigator for depth of the same view, and the network runs once for both.
+        self._last: tuple[Observation, np.ndarray, list[Instance], np.ndarray] | None = None
 
     def predict(self, rgb: np.ndarray, horizon: float, intrinsics: Intrinsics) -> tuple[list[Instance], np.ndarray]:
         """The instances of one (H, W, 3) uint8 image taken at camera pitch `horizon` (degrees,
@@ -123,18 +126,30 @@ class LearnedDetector:
         depth = outputs["log_depth"][0, 0].exp().numpy().astype(np.float32)
         return instances, depth
 
-    def detect(self, observation: Observation, intrinsics: Intrinsics) -> list[Detection]:
+    def _predicted(self, observation: Observation, intrinsics: Intrinsics) -> tuple[list[Instance], np.ndarray]:
         if observation.rgb is None:
             raise ValueError("the learned detector needs an observation with rgb")
-        pose = observation.pose
-        instances, depth = self.predict(observation.rgb, pose.horizon, intrinsics)
-        self.last_predicted_depth = depth
+        last = self._last
+        if last is not None and last[0] is observation and last[1] is observation.rgb:
+            return last[2], last[3]
+        instances, depth = self.predict(observation.rgb, observation.pose.horizon, intrinsics)
+        self._last = (observation, observation.rgb, instances, depth)
+        return instances, depth
+
+    def detect(self, observation: Observation, intrinsics: Intrinsics) -> list[Detection]:
+        instances, depth = self._predicted(observation, intrinsics)
         detections = []
         for instance in instances:
             if instance.score < self.min_score:
                 continue
-            lifted = box_of_pixels(np.flatnonzero(instance.mask), depth, pose, intrinsics, self.min_pixels)
+            lifted = box_of_pixels(np.flatnonzero(instance.mask), depth, observation.pose, intrinsics,
+                                   self.min_pixels)
             if lifted is not None:
-                box, pixels = lifted
-                detections.append(Detection(IQUAD_CLASSES[instance.object_class], box, instance.score, pixels))
+                box, pixels, point = lifted
+                detections.append(Detection(IQUAD_CLASSES[instance.object_class], box, instance.score, pixels,
+                                            point=point))
         return detections
+
+    def depth(self, observation: Observation, intrinsics: Intrinsics) -> np.ndarray:
+        """The predicted (H, W) float32 z-depth in metres of the observation's view."""
+        return self._predicted(observation, intrinsics)[1]

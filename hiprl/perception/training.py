@@ -462,5 +462,5 @@ def perception_train_mode(cfg: Any, dataset: str, settings: str = "default", tra
     finally:
         logger.finish()
     print(f"trained perception for {result.steps} steps: {result.weights} (perception=learned loads "
-          f"{DEFAULT_WEIGHTS}, or perception.weights={result.weights})")
+          f"{DEFAULT_WEIGHTS}, or perception.checkpoint={result.weights})")
     return summary

@@ -18,8 +18,7 @@ from typing import Any, Literal, Union
 
 from omegaconf import DictConfig, ListConfig, OmegaConf
 
-from hiprl.errors import ComponentUnavailable, ConfigError
-from hiprl.runner.components import unavailable
+from hiprl.errors import ConfigError
 
 COMPONENT_GROUPS: tuple[str, ...] = (
     "task", "simulator", "perception", "navigation", "planner", "controller", "mode", "logger",
@@ -91,8 +90,6 @@ def validate_component(where: str, node: Any) -> None:
     if not isinstance(node, DictConfig) or "_target_" not in node:
         raise ConfigError(f"{where}: expected a component with a _target_, got {node!r}")
     target = import_target(str(node._target_), where)
-    if target is unavailable:
-        raise ComponentUnavailable(f"{node.get('component', where)} is not available yet: {node.get('reason', '')}")
     parameters, takes_any_keyword, hints = _parameters(target)
     for key in node:
         key = str(key)

@@ -5,8 +5,10 @@ Rules (AI2-THOR's):
   (else it fails with "blocked"); RotateLeft/RotateRight turn 90 degrees;
   LookUp/LookDown change the horizon by 30 degrees within {-30, 0, 30, 60}
   (beyond that they fail with "horizon limit").
-- OpenObject, CloseObject, PickupObject and PutObject name an object id
-  (PutObject names the receptacle receiving the held object). They need the
+- OpenObject, CloseObject, PickupObject and PutObject name an object id, or
+  an image point (x, y in [0, 1]) whose target is what the current view shows
+  there, as AI2-THOR's image-point interactions do (PutObject names the
+  receptacle receiving the held object). They need the
   object visible: in the agent's segmentation image (at the simulator's
   resolution) and within INTERACTION_DISTANCE (1.5 m), measured on the floor
   plane from the agent to the nearest pixel of the object -- the data's opening
@@ -14,10 +16,11 @@ Rules (AI2-THOR's):
   the image but farther fails with "out of reach", one not in the image with
   "not visible".
 - Failure reasons: "blocked", "horizon limit", "unknown action", "unknown
-  object", "no object id", "not visible", "out of reach", "not openable",
-  "already open", "already closed", "not pickupable", "hands full",
-  "nothing held", "not a receptacle", "closed", "cannot contain",
-  "receptacle full". An action that is not an `Action` with a string name
+  object", "no object id", "no object at that point", "name the target by
+  object id or by image point, not both", "not visible", "out of reach",
+  "not openable", "already open", "already closed", "not pickupable",
+  "hands full", "nothing held", "not a receptacle", "closed", "cannot
+  contain", "receptacle full". An action that is not an `Action` with a string name
   raises ValueError (a programming error, not a move in the game).
 - One object is held at a time; a held object is not drawn until put (the
   metadata lists it at the camera, with no parent). Every primitive action,
@@ -130,9 +133,10 @@ class KitchenSimulator:
     def held_object(self) -> str | None:
         return self._held
 
-    def reset(self, seed: int, pose: AgentPose | None = None) -> Observation:
+    def reset(self, seed: int, pose: AgentPose | None = None, modalities: Sequence[str] | None = None) -> Observation:
         """Start episode `seed`: doors closed, objects spawned for (room, seed), agent at `pose`
-        (default: the seeded start pose). With the varied appearance, each object is drawn its own
+        (default: the seeded start pose), and observe the asked modalities (None: the
+        constructor's, (): none). With the varied appearance, each object is drawn its own
         size and colour, in the compiled model (no rebuild)."""
         varied = self.appearance == "varied"
         spawned = spawn_objects(self.layout, seed, SIZE_VARIATION if varied else 0.0)
@@ -158,7 +162,7 @@ class KitchenSimulator:
         self._instance_ids = ("",) + tuple(self._receptacles) + tuple(self._pool_ids())
         self._pose, self._held, self.steps = start, None, 0
         self._changed()
-        return self.observe()
+        return self.observe(modalities)
 
     def step(self, action: Action, modalities: Sequence[str] | None = None) -> StepResult:
         """Apply one primitive action; observe the asked modalities (None: the constructor's, (): none)."""
@@ -251,11 +255,13 @@ class KitchenSimulator:
                 return "horizon limit"
             self._move(AgentPose(pose.x, pose.z, pose.rotation, horizon))
             return ""
-        target = action.object_id
         if name == "PutObject" and self._held is None:
             return "nothing held"
+        if action.object_id is not None and action.point is not None:
+            return "name the target by object id or by image point, not both"
+        target = self._object_at(action.point) if action.point is not None else action.object_id
         if not target:
-            return "no object id"
+            return "no object at that point" if action.point is not None else "no object id"
         if target not in self._receptacles and target not in self._objects:
             return "unknown object"
         if name in ("OpenObject", "CloseObject"):
@@ -285,6 +291,19 @@ class KitchenSimulator:
         else:
             return self._put(target)
         return ""
+
+    def _object_at(self, point: tuple[float, float]) -> str | None:
+        """The id of what the current view shows at an image point (x, y in [0, 1]); None for
+        background, a point outside the image or a malformed one."""
+        try:
+            x, y = (float(value) for value in point)
+        except (TypeError, ValueError):
+            return None
+        if not (0.0 <= x <= 1.0 and 0.0 <= y <= 1.0):
+            return None
+        _, segmentation = self._depth_and_segmentation()
+        row, col = min(int(y * self.height), self.height - 1), min(int(x * self.width), self.width - 1)
+        return self._instance_ids[int(segmentation[row, col])] or None
 
     def _reach_error(self, object_id: str) -> str:
         in_reach, in_view = self._visibility()

@@ -29,11 +29,15 @@ MODALITIES: tuple[str, ...] = ("rgb", "depth", "segmentation")
 
 @dataclass(frozen=True)
 class Action:
-    """One primitive action. Interactions name their target by object id;
-    PutObject's target is the receptacle that receives the held object."""
+    """One primitive action. Interactions name their target by object id, or, as
+    AI2-THOR's image-point interactions do, by `point`: (x, y) in the current
+    image, each in [0, 1], x rightwards and y downwards, the target being
+    whatever the view shows there. PutObject's target is the receptacle that
+    receives the held object."""
 
     name: str
     object_id: str | None = None
+    point: tuple[float, float] | None = None
 
 
 @dataclass(frozen=True)

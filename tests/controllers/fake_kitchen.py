@@ -41,14 +41,14 @@ class FakeKitchen:
 
     # --- state -----------------------------------------------------------------------
 
-    def reset(self, seed: int, pose: AgentPose | None = None) -> Observation:
+    def reset(self, seed: int, pose: AgentPose | None = None, modalities=()) -> Observation:
         x, z = self.layout.floor[len(self.layout.floor) // 2]
         self.pose = pose or self.start or AgentPose(float(x), float(z), 0, 0)
         self.opened: set[str] = set()
         self.where = dict(self.contents)
         self.held: str | None = None
         self.steps = 0
-        return self.observe(())
+        return self.observe(modalities or ())
 
     def object_box(self, object_id: str) -> tuple[np.ndarray, np.ndarray]:
         spec = self.specs[self.where[object_id]]

@@ -1,14 +1,18 @@
 """Whole episodes in a real kitchen (FloorPlan14: 14 receptacles) with GT perception. Each test
 picks the first spawn seed whose room fits it (only mug in a closed cabinet, no bowl, ...)."""
 
+from dataclasses import replace
+
 import pytest
 
 from hiprl.controllers import NavigationConfig, OracleAgent, PlannerOnlyAgent
 from hiprl.ontology import can_contain
+from hiprl.perception import GroundTruthDetector
 from hiprl.planning import FastDownwardPlanner
 from hiprl.sim.kitchen import KitchenSimulator
 from hiprl.sim.layout import load_layout
 from hiprl.sim.spawn import spawn_objects
+from hiprl.sim.types import INTERACTION_ACTIONS
 from hiprl.tasks import IQAEpisode, VSPEpisode, iqa_answer, vsp_success
 
 SCENE = "FloorPlan14"
@@ -137,3 +141,39 @@ def test_mapped_free_space_agrees_with_the_true_grid_where_observed(sim):
     assert (cells[reachable_seen] == FREE).mean() > 0.95
     # Not asserted: cells it calls free are reachable. Floor between the furniture and the
     # reachable grid looks free from depth; a refused MoveAhead marks such a cell occupied.
+
+
+class IdlessDetector(GroundTruthDetector):
+    """GT masks and depth with the ids dropped: what a learned detector knows of an object."""
+
+    def detect(self, observation, intrinsics):
+        return [replace(d, instance_id=None) for d in super().detect(observation, intrinsics)]
+
+
+class RecordedSimulator:
+    """The simulator, with every action it was given kept."""
+
+    def __init__(self, sim):
+        self.sim, self.actions = sim, []
+
+    def step(self, action, modalities=None):
+        self.actions.append(action)
+        return self.sim.step(action, modalities)
+
+    def __getattr__(self, name):
+        return getattr(self.sim, name)
+
+
+# Spawn seed 6 puts a potato where Planner Only sees it from the start (it does not explore).
+POTATO_IN_VIEW_TO_MICROWAVE = VSPEpisode(SCENE, 6, "Put a potato in the microwave.", "Potato", "Microwave")
+
+
+def test_without_ids_interactions_name_image_points_and_the_task_is_done(sim):
+    recorded = RecordedSimulator(sim)
+    agent = PlannerOnlyAgent(planner=FAST, perception=IdlessDetector())
+    outcome = agent.run_episode(recorded, None, POTATO_IN_VIEW_TO_MICROWAVE)
+    assert outcome.status == "goal_reached", outcome.trace
+    assert vsp_success(POTATO_IN_VIEW_TO_MICROWAVE, sim.metadata())
+    interactions = [a for a in recorded.actions if a.name in INTERACTION_ACTIONS]
+    assert {a.name for a in interactions} >= {"PickupObject", "PutObject", "OpenObject"}
+    assert all(a.object_id is None and a.point is not None for a in interactions)

@@ -122,10 +122,13 @@ def test_an_object_inside_a_cabinet_gets_the_cabinet(knowledge):
     assert knowledge.view.receptacle(bowl.container).receptacle_class == "Cabinet"
 
 
-def test_instance_in_box_names_what_the_view_shows_there():
-    from hiprl.perception import instance_in_box
+def test_a_detection_points_at_its_own_pixels():
+    """The image point an interaction names (x, y in [0, 1]) falls on the detected instance."""
     observation = render(scene(COUNTER, MUG), POSE, size=128)
-    assert instance_in_box(observation, Box3D(MUG[1], MUG[2]), intrinsics(128)) == MUG[0]
-    assert instance_in_box(observation, Box3D((-0.9, 0.0, 1.7), (-0.5, 0.9, 2.3)), intrinsics(128)) == COUNTER[0]
-    behind = Box3D((0.0, 0.0, -2.0), (0.1, 0.1, -1.9))
-    assert instance_in_box(observation, behind, intrinsics(128)) is None
+    detections = GroundTruthDetector().detect(observation, intrinsics(128))
+    assert {d.instance_id for d in detections} == {COUNTER[0], MUG[0]}
+    for detection in detections:
+        x, y = detection.point
+        assert 0.0 <= x <= 1.0 and 0.0 <= y <= 1.0
+        label = observation.segmentation[int(y * 128), int(x * 128)]
+        assert observation.instance_ids[label] == detection.instance_id

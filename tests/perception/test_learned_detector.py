@@ -57,21 +57,21 @@ class RgbAndPoseOnly:
 
 
 def test_it_detects_from_rgb_and_pose_alone(weights):
-    detector = LearnedDetector(str(weights), image_size=[32, 32], min_score=0.05)
+    detector = LearnedDetector(checkpoint=str(weights), image_size=[32, 32], min_score=0.05)
     assert isinstance(detector, Detector) and detector.modalities == ("rgb",)
     observation = RgbAndPoseOnly(rgb_of(synthetic_frames(1, seed=5)[0]), POSE)
     detections = detector.detect(observation, intrinsics(32))
     assert {d.object_class for d in detections} >= {"Cabinet"}
     assert all(d.instance_id is None and 0.05 <= d.score <= 1.0 and d.pixels >= 4 for d in detections)
     assert all(d.object_class in IQUAD_CLASSES[1:] for d in detections)
-    depth = detector.last_predicted_depth
+    depth = detector.depth(observation, intrinsics(32))
     assert depth.shape == (32, 32) and depth.dtype == np.float32 and (depth > 0).all()
     again = detector.detect(observation, intrinsics(32))
     assert [(d.object_class, d.box, d.score) for d in again] == [(d.object_class, d.box, d.score) for d in detections]
 
 
 def test_an_observation_without_rgb_or_of_another_size_is_a_clear_error(weights):
-    detector = LearnedDetector(str(weights))
+    detector = LearnedDetector(checkpoint=str(weights))
     observation = render({}, POSE, size=32)  # depth and masks, no RGB
     with pytest.raises(ValueError, match="needs an observation with rgb"):
         detector.detect(observation, intrinsics(32))
@@ -102,7 +102,7 @@ def test_boxes_land_where_the_depth_puts_them(weights):
              "Mug|1": ((0.1, 0.9, 1.85), (0.4, 1.2, 2.1))}
     observation = render(scene, POSE, size=32)
     observation.rgb = np.zeros((32, 32, 3), dtype=np.uint8)
-    detector = LearnedDetector(str(weights), min_score=0.0)
+    detector = LearnedDetector(checkpoint=str(weights), min_score=0.0)
     detector.network = PerfectNetwork(observation)
     learned = sorted(detector.detect(observation, intrinsics(32)), key=lambda d: (d.object_class, d.box.min))
     truth = sorted(GroundTruthDetector().detect(observation, intrinsics(32)), key=lambda d: (d.object_class, d.box.min))
@@ -111,7 +111,7 @@ def test_boxes_land_where_the_depth_puts_them(weights):
     for mine, true in zip(learned, truth, strict=True):  # the same pixels at the same depth, up to float32
         np.testing.assert_allclose(mine.box.min, true.box.min, atol=1e-5)
         np.testing.assert_allclose(mine.box.max, true.box.max, atol=1e-5)
-    np.testing.assert_allclose(detector.last_predicted_depth, observation.depth, rtol=1e-6)
+    np.testing.assert_allclose(detector.depth(observation, intrinsics(32)), observation.depth, rtol=1e-6)
 
 
 def _write(path, contents):
@@ -136,12 +136,50 @@ def test_bad_weights_fail_at_construction_in_one_line(weights, tmp_path):
             LearnedDetector(path)
         assert "\n" not in str(error.value) and TRAIN_COMMAND in str(error.value)
     with pytest.raises(CheckpointError, match="trained on 32x32 images, not 64x64") as error:
-        LearnedDetector(str(weights), image_size=[64, 64])
+        LearnedDetector(checkpoint=str(weights), image_size=[64, 64])
     assert TRAIN_COMMAND in str(error.value)
 
 
 def test_the_config_builds_it_and_missing_weights_stop_the_build(weights, tmp_path):
-    node = {"_target_": "hiprl.perception.learned.LearnedDetector", "weights": str(weights), "image_size": [32, 32]}
+    node = {"_target_": "hiprl.perception.learned.LearnedDetector", "checkpoint": str(weights), "image_size": [32, 32]}
     assert isinstance(build(OmegaConf.create(node)), LearnedDetector)
     with pytest.raises(CheckpointError, match="no perception weights at"):
-        build(OmegaConf.create({**node, "weights": str(tmp_path / "missing.pt")}))
+        build(OmegaConf.create({**node, "checkpoint": str(tmp_path / "missing.pt")}))
+
+
+class ModalityRecorder:
+    """A kitchen that keeps every set of modalities the agent asks it to render."""
+
+    def __init__(self, sim):
+        self.sim, self.asked = sim, []
+
+    def reset(self, seed, pose=None, modalities=None):
+        self.asked.append(tuple(self.sim.modalities if modalities is None else modalities))
+        return self.sim.reset(seed, pose, modalities)
+
+    def step(self, action, modalities=None):
+        self.asked.append(tuple(self.sim.modalities if modalities is None else modalities))
+        return self.sim.step(action, modalities)
+
+    def observe(self, modalities=None):
+        self.asked.append(tuple(self.sim.modalities if modalities is None else modalities))
+        return self.sim.observe(modalities)
+
+    def __getattr__(self, name):
+        return getattr(self.sim, name)
+
+
+def test_the_learned_agent_asks_the_simulator_for_rgb_alone(weights):
+    """Planner Only on perception=learned and the mapped Navigator: every render is RGB."""
+    from hiprl.controllers import NavigationConfig, PlannerOnlyAgent
+    from hiprl.sim.kitchen import KitchenSimulator
+    from hiprl.tasks import VSPEpisode
+
+    with KitchenSimulator("FloorPlan14", width=32, height=32) as sim:
+        recorder = ModalityRecorder(sim)
+        agent = PlannerOnlyAgent(perception=LearnedDetector(checkpoint=str(weights), image_size=[32, 32]),
+                                 navigation=NavigationConfig(mode="mapped"), max_steps=40)
+        agent.run_episode(recorder, None, VSPEpisode("FloorPlan14", 6, "Put a potato in the microwave.", "Potato",
+                                                     "Microwave"))
+    rendered = set().union(*recorder.asked)
+    assert rendered == {"rgb"}, recorder.asked

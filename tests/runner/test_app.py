@@ -29,7 +29,7 @@ def run_hiprl(*args: str) -> subprocess.CompletedProcess:
         (["eval.episodes=0"], "eval.episodes"),
         (["simulator.widht=64"], "widht"),
         (["simulator.width=big"], "simulator.width"),
-        (["perception=learned"], "perception=learned"),
+        (["perception=learned", "perception.min_scor=0.3"], "min_scor"),
     ],
 )
 def test_bad_override_fails_in_one_line_naming_it(overrides: list[str], names: str) -> None:
