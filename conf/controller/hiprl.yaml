@@ -9,5 +9,6 @@ max_hierarchical_steps: 40    # Meta-Controller decisions an episode may take
 image_size: 64                # the image the network sees
 planner_timeout: 10.0
 merge_iou: 0.3
+merge_overlap: 0.5       # without ids (learned perception), also merge when half the smaller box overlaps
 replan_every_step: false
 greedy: false                 # false: sample the policy, seeded by the episode (reproducible)

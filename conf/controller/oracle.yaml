@@ -4,4 +4,5 @@ _target_: hiprl.controllers.agents.OracleAgent
 max_steps: 1000
 planner_timeout: 10.0
 merge_iou: 0.3
+merge_overlap: 0.5       # without ids (learned perception), also merge when half the smaller box overlaps
 replan_every_step: false

@@ -4,4 +4,5 @@ _target_: hiprl.controllers.agents.PlannerOnlyAgent
 max_steps: 1000          # primitive actions an episode may take
 planner_timeout: 10.0    # seconds for one planner call; a timeout is a status, not a crash
 merge_iou: 0.3           # 3D IoU above which a detection merges with a known one
+merge_overlap: 0.5       # without ids (learned perception), also merge when half the smaller box overlaps
 replan_every_step: false

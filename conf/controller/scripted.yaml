@@ -9,4 +9,5 @@ max_steps: 1000               # primitive actions an episode may take
 max_hierarchical_steps: 40
 planner_timeout: 10.0
 merge_iou: 0.3
+merge_overlap: 0.5       # without ids (learned perception), also merge when half the smaller box overlaps
 replan_every_step: false

@@ -36,6 +36,7 @@ environment:
     max_steps: 1000        # primitive actions per episode
     image_size: 64
     merge_iou: 0.3
+    merge_overlap: 0.5
     planner_timeout: 10.0
     replan_every_step: false
     rewards:

@@ -32,6 +32,7 @@ environment:
     max_steps: 500
     image_size: 64
     merge_iou: 0.3
+    merge_overlap: 0.5
     rewards:
       success: 1.0
       failure: -1.0

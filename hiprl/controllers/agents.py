@@ -68,7 +68,8 @@ class EpisodeControllers:
 
     def __init__(self, sim: Any, episode: Any, detector: Detector, navigation: NavigationConfig,
                  planner: Planner, domain_text: str, max_steps: int, planner_timeout: float,
-                 merge_iou: float, replan_every_step: bool, receptacles_known: bool, prune_problem: bool = True):
+                 merge_iou: float, replan_every_step: bool, receptacles_known: bool, prune_problem: bool = True,
+                 merge_overlap: float | None = None):
         planner.reset()  # nothing an earlier episode planned may change this one's plans
         self.actor = Actor(sim, max_steps)
         self.actor.reset(episode.seed)
@@ -83,6 +84,7 @@ class EpisodeControllers:
                                    true_grid=None if navigation.mapped else frame.grid_of_cells(layout.floor),
                                    depth=depth_estimator_of(detector))
         fusion = DetectionFusion(view, self.knowledge.claim_detections(), merge_iou=merge_iou,
+                                 merge_overlap=merge_overlap,
                                  interaction_poses={r.object_id: r.opening_pose for r in layout.receptacles})
         if receptacles_known:
             for spec in layout.receptacles:
@@ -114,6 +116,7 @@ class _PlanningAgent:
     max_steps: int = DEFAULT_MAX_STEPS
     planner_timeout: float = 10.0
     merge_iou: float = 0.3
+    merge_overlap: float | None = 0.5  # without ids, also merge when this share of the smaller box overlaps
     replan_every_step: bool = False
     prune_problem: bool = True  # give the planner only what the goal can depend on
 
@@ -124,13 +127,15 @@ class _PlanningAgent:
             raise ValueError(f"planner_timeout must be positive, got {self.planner_timeout}")
         if not 0.0 <= self.merge_iou < 1.0:
             raise ValueError(f"merge_iou must be in [0, 1), got {self.merge_iou}")
+        if self.merge_overlap is not None and not 0.0 < self.merge_overlap <= 1.0:
+            raise ValueError(f"merge_overlap must be in (0, 1] or null, got {self.merge_overlap}")
         self.planner = _planner(self.planner)
         self._domain_text = load_domain(DOMAIN_PATH)
 
     def _episode(self, sim, episode, detector, navigation, receptacles_known) -> EpisodeControllers:
         return EpisodeControllers(sim, episode, detector, navigation, self.planner, self._domain_text, self.max_steps,
                         self.planner_timeout, self.merge_iou, self.replan_every_step, receptacles_known,
-                        self.prune_problem)
+                        self.prune_problem, self.merge_overlap)
 
 
 @dataclass

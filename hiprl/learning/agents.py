@@ -55,6 +55,7 @@ class _KitchenEpisodeAgent:
     image_size: int = 64
     planner_timeout: float = 10.0
     merge_iou: float = 0.3
+    merge_overlap: float | None = 0.5
     replan_every_step: bool = False
 
     def __post_init__(self) -> None:
@@ -63,7 +64,8 @@ class _KitchenEpisodeAgent:
 
     def episode_config(self) -> EpisodeConfig:
         return EpisodeConfig(max_steps=self.max_steps, image_size=self.image_size, rewards=RewardConfig(),
-                             merge_iou=self.merge_iou, planner_timeout=self.planner_timeout,
+                             merge_iou=self.merge_iou, merge_overlap=self.merge_overlap,
+                             planner_timeout=self.planner_timeout,
                              replan_every_step=self.replan_every_step)
 
 

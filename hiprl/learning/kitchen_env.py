@@ -54,6 +54,7 @@ class EpisodeConfig:
     image_size: int = 64
     rewards: RewardConfig = field(default_factory=RewardConfig)
     merge_iou: float = 0.3  # the detector's 3D IoU for merging detections
+    merge_overlap: float | None = 0.5  # without ids, also merge when this share of the smaller box overlaps
     planner_timeout: float = 10.0
     replan_every_step: bool = False
 
@@ -87,6 +88,7 @@ class KitchenEpisodeEnv:
         self.run = EpisodeControllers(self.sim, episode, detector=self.detector, navigation=self.navigation,
                             planner=self.planner, domain_text=self.domain_text, max_steps=c.max_steps,
                             planner_timeout=c.planner_timeout, merge_iou=c.merge_iou,
+                            merge_overlap=c.merge_overlap,
                             replan_every_step=c.replan_every_step, receptacles_known=False)
         self.run.observer.look()  # the detector sees the first view, as Planner Only's does
 

@@ -1,7 +1,10 @@
 """Tracking detections over time: merging each view's detections into the knowledge state.
 
 A new detection joins a known record of the same class when their 3D IoU
-exceeds `merge_iou` (the paper's 0.3); the record's box becomes the box
+exceeds `merge_iou` (the paper's 0.3) or, when `merge_overlap` is set, when
+at least that share of the smaller box lies inside the larger (a partial view
+of a cabinet inside the box fused from earlier views has a small IoU with
+it); among several, the one of highest IoU. The record's box becomes the box
 around both. When the detector knows instance ids, two records with
 different ids never merge and the same id always does (its box is replaced,
 not grown, when the object has moved away from where it was). Boxes are
@@ -39,12 +42,15 @@ class DetectionFusion:
 
     def __init__(self, view: KnowledgeView, writer: DetectionsWriter, merge_iou: float = 0.3,
                  min_extent: float = 0.05, container_margin: float = 0.3,
-                 interaction_poses: Mapping[str, AgentPose] | None = None):
+                 interaction_poses: Mapping[str, AgentPose] | None = None, merge_overlap: float | None = None):
         if not 0.0 <= merge_iou < 1.0:
             raise ValueError(f"merge_iou must be in [0, 1), got {merge_iou}")
+        if merge_overlap is not None and not 0.0 < merge_overlap <= 1.0:
+            raise ValueError(f"merge_overlap must be in (0, 1] or None, got {merge_overlap}")
         self.view = view
         self.writer = writer
         self.merge_iou = merge_iou
+        self.merge_overlap = merge_overlap
         self.min_extent = min_extent
         self.container_margin = container_margin
         self.interaction_poses = dict(interaction_poses or {})
@@ -52,17 +58,22 @@ class DetectionFusion:
     def _match(self, detection: Detection, records: Iterable) -> tuple[object | None, bool]:
         """The record a detection belongs to, and whether it has moved (same id, no overlap)."""
         box = detection.box.padded(self.min_extent)
-        best, best_iou = None, self.merge_iou
+        best, best_iou = None, -1.0
         for record in records:
+            known = record.box.padded(self.min_extent)
             if record.instance_id is not None and detection.instance_id is not None:
                 if record.instance_id == detection.instance_id:
-                    iou = record.box.padded(self.min_extent).iou(box)
-                    return record, iou == 0.0
+                    return record, known.iou(box) == 0.0
                 continue
-            iou = record.box.padded(self.min_extent).iou(box)
-            if iou > best_iou:
+            iou = known.iou(box)
+            if iou > best_iou and (iou > self.merge_iou or self._mostly_inside(known, box)):
                 best, best_iou = record, iou
         return best, False
+
+    def _mostly_inside(self, a: Box3D, b: Box3D) -> bool:
+        if self.merge_overlap is None:
+            return False
+        return a.intersection_volume(b) >= self.merge_overlap * min(a.volume, b.volume)
 
     def integrate(self, detections: Iterable[Detection]) -> FusionResult:
         detections = list(detections)

@@ -132,3 +132,24 @@ def test_a_detection_points_at_its_own_pixels():
         assert 0.0 <= x <= 1.0 and 0.0 <= y <= 1.0
         label = observation.segmentation[int(y * 128), int(x * 128)]
         assert observation.instance_ids[label] == detection.instance_id
+
+
+def test_without_ids_a_partial_view_inside_a_known_box_joins_it(knowledge):
+    """A view of one end of a counter has a small IoU with the counter's fused box (the paper's
+    rule makes a second record); with merge_overlap it joins the record it lies in."""
+    from hiprl.perception import Detection
+    counter = Box3D((-1.0, 0.8, 1.7), (1.0, 0.9, 2.3))
+    one_end = Box3D((-1.0, 0.8, 1.7), (-0.6, 0.9, 2.3))  # a fifth of it: IoU 0.2
+    paper = DetectionFusion(knowledge.view, knowledge.claim_detections(), merge_iou=0.3)
+    paper.integrate([Detection("TableTop", counter, 1.0, 100)])
+    paper.integrate([Detection("TableTop", one_end, 1.0, 20)])
+    assert len(knowledge.view.receptacles()) == 2
+    fresh = KnowledgeState(GridFrame.around(np.array([[-1.0, 0.0], [1.0, 2.5]])))
+    overlap = DetectionFusion(fresh.view, fresh.claim_detections(), merge_iou=0.3, merge_overlap=0.5)
+    overlap.integrate([Detection("TableTop", counter, 1.0, 100)])
+    overlap.integrate([Detection("TableTop", one_end, 1.0, 20)])
+    overlap.integrate([Detection("Cabinet", one_end, 1.0, 20)])  # another class never joins
+    assert [k.receptacle_class for k in fresh.view.receptacles()] == ["TableTop", "Cabinet"]
+    other = KnowledgeState(GridFrame.around(np.array([[-1.0, 0.0], [1.0, 2.5]])))
+    with pytest.raises(ValueError, match="merge_overlap"):
+        DetectionFusion(other.view, other.claim_detections(), merge_overlap=0.0)
