@@ -150,6 +150,38 @@ def inference_ms(detector: LearnedDetector, frames: FrameDataset, repeats: int) 
             "frames": repeats, "threads": 1}
 
 
+def _cell(value: float | None, digits: int = 3) -> str:
+    return "-" if value is None else f"{value:.{digits}f}"
+
+
+def markdown(report: dict) -> str:
+    """The report's tables: overall per split, then per class."""
+    test, val = report["splits"]["test"], report["splits"]["val"]
+    lines = [f"Weights `{report['checkpoint']}`, {'x'.join(map(str, report['image_size']))} images; "
+             f"unseen: {test['frames']} frames, {test['instances']} instances; seen: {val['frames']} frames, "
+             f"{val['instances']} instances.", "",
+             "| | unseen rooms | seen rooms |", "|---|---|---|"]
+    for group, label in (("all", "every class"), ("small_objects", "small objects"), ("receptacles", "receptacles")):
+        for key, name in (("ap50", "AP@0.5"), ("ap", "AP@[.5:.95]")):
+            lines.append(f"| mask {name}, {label} | {_cell(test['masks'][group][key])} | "
+                         f"{_cell(val['masks'][group][key])} |")
+    for name in MISSED_MOST:
+        lines.append(f"| recall at IoU 0.5, {name} | {_cell(test['masks']['per_class'].get(name, {}).get('recall50'))} | "
+                     f"{_cell(val['masks']['per_class'].get(name, {}).get('recall50'))} |")
+    for key, name in (("abs_rel", "depth abs-rel"), ("rmse", "depth RMSE (m)"), ("delta1", "depth delta<1.25")):
+        lines.append(f"| {name} | {_cell(test['depth'][key])} | {_cell(val['depth'][key])} |")
+    timing = report["inference"]
+    lines += ["", f"Inference (`LearnedDetector.predict`: network and instance grouping, one thread): median "
+              f"{timing['median_ms']:.1f} ms, p95 {timing['p95_ms']:.1f} ms a frame over {timing['frames']} frames.",
+              "", "| class | unseen AP@0.5 | unseen recall@0.5 | unseen instances | seen AP@0.5 | seen recall@0.5 |",
+              "|---|---|---|---|---|---|"]
+    for name in IQUAD_CLASSES[1:]:
+        unseen, seen = test["masks"]["per_class"].get(name, {}), val["masks"]["per_class"].get(name, {})
+        lines.append(f"| {name} | {_cell(unseen.get('ap50'))} | {_cell(unseen.get('recall50'))} | "
+                     f"{unseen.get('instances', 0)} | {_cell(seen.get('ap50'))} | {_cell(seen.get('recall50'))} |")
+    return "\n".join(lines) + "\n"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--dataset", default="outputs/perception_data")
@@ -157,6 +189,7 @@ def main() -> None:
     parser.add_argument("--frames", type=int, default=None, help="only the first N frames of each split")
     parser.add_argument("--timing-frames", type=int, default=300)
     parser.add_argument("--out", default=None, help="write the figures here as JSON")
+    parser.add_argument("--markdown", default=None, help="write the tables here")
     args = parser.parse_args()
     torch.set_num_threads(2)
     detector = LearnedDetector(checkpoint=args.checkpoint)
@@ -177,6 +210,8 @@ def main() -> None:
     print(f"inference: {json.dumps(report['inference'])}")
     if args.out:
         Path(args.out).write_text(json.dumps(report, indent=1) + "\n")
+    if args.markdown:
+        Path(args.markdown).write_text(markdown(report))
 
 
 if __name__ == "__main__":

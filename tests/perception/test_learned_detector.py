@@ -183,3 +183,28 @@ def test_the_learned_agent_asks_the_simulator_for_rgb_alone(weights):
                                                      "Microwave"))
     rendered = set().union(*recorder.asked)
     assert rendered == {"rgb"}, recorder.asked
+
+
+def test_the_shipped_weights_load_for_the_default_simulator_and_see_a_kitchen():
+    """perception=learned on the embedded defaults: the packaged weights, 64x64, and in a
+    training room's first view they find the counter, with depths where the room is."""
+    from hydra import compose, initialize_config_dir
+    from hydra.core.global_hydra import GlobalHydra
+
+    from hiprl.config import register_configs
+    from hiprl.resources import CONF_DIR
+    from hiprl.sim.kitchen import KitchenSimulator
+
+    register_configs()
+    GlobalHydra.instance().clear()
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose(config_name="config", overrides=["perception=learned"])
+    detector = build(cfg.perception)
+    assert isinstance(detector, LearnedDetector) and detector.image_size == (64, 64)
+    with KitchenSimulator("FloorPlan14", width=64, height=64) as sim:
+        observation = sim.reset(seed=0, modalities=("rgb", "depth"))
+        detections = detector.detect(observation, sim.intrinsics)
+        depth = detector.depth(observation, sim.intrinsics)
+    assert detections and all(d.point is not None for d in detections)
+    valid = np.isfinite(observation.depth) & (observation.depth > 0)
+    assert np.median(np.abs(depth[valid] - observation.depth[valid]) / observation.depth[valid]) < 0.3
