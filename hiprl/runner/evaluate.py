@@ -7,10 +7,17 @@ SSPL's b); with `eval.reference_from` the last two come from an earlier
 evaluation of the same episodes instead. Episodes are spread over
 `eval.workers` processes; each process builds its components once and keeps
 a simulator per room.
+
+A run is resumable: each result is appended to `episodes.partial.jsonl` as it
+arrives, under a first line naming the run's config (its SHA-256, leaving out
+`eval.workers` and `eval.progress`, which change no episode's result). A run
+started in the same output directory with the same config keeps those
+results and runs only the missing episodes; any other config starts afresh.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 import multiprocessing
 import sys
@@ -159,24 +166,64 @@ def iter_results(cfg: DictConfig, episodes: list[Any],
             yield futures[future], future.result()
 
 
+def run_fingerprint(cfg: DictConfig) -> str:
+    """SHA-256 of the resolved config, without the keys that change no episode's result."""
+    container = OmegaConf.to_container(cfg, resolve=True)
+    container["eval"] = {k: v for k, v in container["eval"].items() if k not in ("workers", "progress")}
+    return hashlib.sha256(json.dumps(container, sort_keys=True, default=str).encode()).hexdigest()
+
+
+def resumed_results(partial: Path, fingerprint: str, episodes: list[Any]) -> dict[int, dict[str, Any]]:
+    """The results an interrupted run of the same config left in `partial`, by episode index
+    (none when the file is missing or from another config; a line cut short is dropped)."""
+    if not partial.is_file():
+        return {}
+    lines = partial.read_text().splitlines()
+    try:
+        header = json.loads(lines[0]) if lines else {}
+    except json.JSONDecodeError:
+        return {}
+    if not isinstance(header, dict) or header.get("config_sha256") != fingerprint:
+        return {}
+    results = {}
+    for line in lines[1:]:
+        try:
+            row = json.loads(line)
+        except json.JSONDecodeError:
+            continue
+        index = row.pop("index", None)
+        if (isinstance(index, int) and 0 <= index < len(episodes) and row.get("scene") == episodes[index].scene
+                and row.get("seed") == episodes[index].seed):
+            results[index] = row
+    return results
+
+
 def run_episodes(cfg: DictConfig, episodes: list[Any], partial: Path,
-                 reference_rows: dict | None = None) -> list[dict[str, Any]]:
-    """Results of every episode, in episode order, with a progress bar. Each result is also
+                 reference_rows: dict | None = None) -> tuple[list[dict[str, Any]], int]:
+    """Results of every episode, in episode order, with a progress bar, and how many of them
+    an earlier, interrupted run of the same config had left in `partial`. Each new result is
     appended to `partial` as it arrives, so a long run shows (and keeps) its progress."""
-    results: dict[int, dict[str, Any]] = {}
+    fingerprint = run_fingerprint(cfg)
+    results = resumed_results(partial, fingerprint, episodes)
+    resumed = len(results)
+    todo = [i for i in range(len(episodes)) if i not in results]
     progress = None
     with open(partial, "w") as stream:
-        for index, result in iter_results(cfg, episodes, reference_rows):
+        stream.write(json.dumps({"config_sha256": fingerprint}) + "\n")
+        stream.writelines(json.dumps({"index": i, **results[i]}) + "\n" for i in sorted(results))
+        stream.flush()
+        for position, result in iter_results(cfg, [episodes[i] for i in todo], reference_rows):
             if progress is None:  # after the first episode: components built, checkpoints loaded
-                progress = tqdm(total=len(episodes), desc="episodes", unit="ep", disable=not cfg.eval.progress,
-                                file=sys.stderr)
+                progress = tqdm(total=len(episodes), initial=resumed, desc="episodes", unit="ep",
+                                disable=not cfg.eval.progress, file=sys.stderr)
+            index = todo[position]
             results[index] = result
             stream.write(json.dumps({"index": index, **result}) + "\n")
             stream.flush()
             progress.update()
     if progress is not None:
         progress.close()
-    return [results[i] for i in range(len(episodes))]
+    return [results[i] for i in range(len(episodes))], resumed
 
 
 def _number(value: float | None, spec: str) -> str:
@@ -215,8 +262,8 @@ def evaluate(cfg: DictConfig) -> dict[str, Any]:
     reference_rows = load_reference_rows(reference_from, task, episodes) if reference_from is not None else None
     started = time.perf_counter()
     partial = out_dir / "episodes.partial.jsonl"
-    results = run_episodes(cfg, episodes, partial, reference_rows)
-    seconds = time.perf_counter() - started
+    results, resumed = run_episodes(cfg, episodes, partial, reference_rows)
+    seconds = time.perf_counter() - started  # this run's: episodes resumed from an earlier one cost none
     record_keys = {f.name for f in fields(EpisodeRecord)}
     records = [EpisodeRecord(text=result[task.text_field], **{k: v for k, v in result.items() if k in record_keys})
                for result in results]
@@ -234,7 +281,8 @@ def evaluate(cfg: DictConfig) -> dict[str, Any]:
         "seed": cfg.seed,
         **summarize(records, task=task.name, baseline_accuracy=baseline_accuracy),
         "seconds": round(seconds, 2),
-        "episodes_per_second": len(results) / seconds if seconds > 0 else 0.0,
+        "episodes_per_second": (len(results) - resumed) / seconds if seconds > 0 else 0.0,
+        "resumed_episodes": resumed,
         "reference_from": reference_from,
     }
     (out_dir / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")

@@ -8,6 +8,9 @@ import sys
 from pathlib import Path
 
 import pytest
+from omegaconf import OmegaConf
+
+from hiprl.runner.evaluate import run_fingerprint
 
 FAST = ["controller=random", "controller@eval.reference=random", "controller@eval.baseline=random",
         "simulator.width=32", "simulator.height=32", "eval.progress=false"]
@@ -80,3 +83,26 @@ def test_reference_from_must_hold_the_same_episodes(tmp_path: Path, overrides: l
     assert result.returncode == 2
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and message in lines[0], result.stderr
+
+
+def test_an_interrupted_run_resumes_with_the_results_it_kept(tmp_path: Path) -> None:
+    """Run 3 episodes, then leave the directory as a run stopped after episode 1 would (its
+    result marked), with a half-written last line: the rerun keeps episode 1 as it was and
+    runs only the others; a partial file of another config is ignored."""
+    run_dir = tmp_path / "run"
+    _, full = evaluate(run_dir, "task=iqa", "eval.episodes=3")
+    fingerprint = run_fingerprint(OmegaConf.load(run_dir / ".hydra" / "config.yaml"))
+    kept = {**full[1], "length": 9999}
+    partial = run_dir / "episodes.partial.jsonl"
+    partial.write_text(json.dumps({"config_sha256": fingerprint}) + "\n" + json.dumps({"index": 1, **kept}) + "\n"
+                       + '{"index": 2, "sce')
+    (run_dir / "metrics.json").unlink()
+    metrics, resumed = evaluate(run_dir, "task=iqa", "eval.episodes=3", "eval.workers=2")
+    assert metrics["resumed_episodes"] == 1
+    assert resumed[1]["length"] == 9999
+    strip = lambda e: {k: v for k, v in e.items() if k != "seconds"}
+    assert [strip(resumed[0]), strip(resumed[2])] == [strip(full[0]), strip(full[2])]
+    assert not partial.exists()
+    partial.write_text(json.dumps({"config_sha256": "another config"}) + "\n" + json.dumps({"index": 1, **kept}) + "\n")
+    metrics, again = evaluate(run_dir, "task=iqa", "eval.episodes=3")
+    assert metrics["resumed_episodes"] == 0 and strip(again[1]) == strip(full[1])
