@@ -50,6 +50,11 @@ def _rle(mask: np.ndarray) -> dict:
     return encoded
 
 
+def _rgb_of(frame: dict) -> np.ndarray:
+    """A dataset frame's image as the simulator renders it: (H, W, 3) uint8."""
+    return (frame["rgb"].permute(1, 2, 0).numpy() * 255).round().astype(np.uint8)
+
+
 def predict_split(detector: LearnedDetector, frames: FrameDataset, limit: int | None):
     """COCO ground truth and results for a split, and the depth errors' sums."""
     height, width = detector.image_size
@@ -59,8 +64,7 @@ def predict_split(detector: LearnedDetector, frames: FrameDataset, limit: int | 
     count = len(frames) if limit is None else min(limit, len(frames))
     for index in range(count):
         frame = frames[index]
-        rgb = (frame["rgb"].permute(1, 2, 0).numpy() * 255).round().astype(np.uint8)
-        instances, depth = detector.predict(rgb, float(frame["pose"][3]), camera)
+        instances, depth = detector.predict(_rgb_of(frame), float(frame["pose"][3]), camera)
         images.append({"id": index, "height": height, "width": width})
         classes, labels = frame["classes"].numpy(), frame["instances"].numpy()
         for label in np.unique(labels[labels > 0]):
@@ -68,9 +72,10 @@ def predict_split(detector: LearnedDetector, frames: FrameDataset, limit: int | 
             object_class = int(np.bincount(classes[mask]).argmax())
             if object_class == 0:
                 continue
+            encoded = _rle(mask)
             annotations.append({"id": len(annotations) + 1, "image_id": index, "category_id": object_class,
-                                "segmentation": _rle(mask), "area": float(mask.sum()), "iscrowd": 0,
-                                "bbox": list(coco_mask.toBbox(_rle(mask)))})
+                                "segmentation": encoded, "area": float(mask.sum()), "iscrowd": 0,
+                                "bbox": list(coco_mask.toBbox(encoded))})
         for instance in instances:
             results.append({"image_id": index, "category_id": int(instance.object_class),
                             "segmentation": _rle(instance.mask), "score": float(instance.score)})
@@ -133,13 +138,12 @@ def inference_ms(detector: LearnedDetector, frames: FrameDataset, repeats: int) 
         height, width = detector.image_size
         camera = intrinsics(width, height)
         frame = frames[0]
-        rgb = (frame["rgb"].permute(1, 2, 0).numpy() * 255).round().astype(np.uint8)
         for _ in range(10):
-            detector.predict(rgb, float(frame["pose"][3]), camera)
+            detector.predict(_rgb_of(frame), float(frame["pose"][3]), camera)
         times = []
         for index in range(repeats):
             frame = frames[index % len(frames)]
-            rgb = (frame["rgb"].permute(1, 2, 0).numpy() * 255).round().astype(np.uint8)
+            rgb = _rgb_of(frame)
             start = time.perf_counter()
             detector.predict(rgb, float(frame["pose"][3]), camera)
             times.append((time.perf_counter() - start) * 1000)
