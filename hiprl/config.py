@@ -11,12 +11,17 @@ before any work starts.
 
 from __future__ import annotations
 
+import dataclasses
+import typing
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from enum import Enum
 from typing import Any, Optional
 
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING
+
+from hiprl.errors import ConfigError
 
 
 class Split(str, Enum):
@@ -60,3 +65,23 @@ class HiprlConfig:
 
 def register_configs() -> None:
     ConfigStore.instance().store(name="hiprl_schema", node=HiprlConfig)
+
+
+def from_mapping(cls: type, values: Mapping[str, Any], where: str) -> Any:
+    """A (nested, frozen) dataclass from a mapping; unknown keys are a one-line ConfigError."""
+    hints = typing.get_type_hints(cls)
+    names = {f.name for f in dataclasses.fields(cls)}
+    unknown = sorted(set(values) - names)
+    if unknown:
+        raise ConfigError(f"{where}.{unknown[0]}: unknown key (valid keys: {', '.join(sorted(names))})")
+    converted = {}
+    for name, value in values.items():
+        if dataclasses.is_dataclass(hints[name]) and isinstance(value, Mapping):
+            value = from_mapping(hints[name], value, f"{where}.{name}")
+        elif isinstance(value, list):
+            value = tuple(value)
+        converted[name] = value
+    try:
+        return cls(**converted)
+    except TypeError as error:
+        raise ConfigError(f"{where}: {error}") from None

@@ -35,10 +35,11 @@ from hiprl.config import register_configs
 from hiprl.learning.a3c import train
 from hiprl.learning.hierarchical_env import HierarchicalEnv
 from hiprl.learning.kitchen_env import KitchenFactory
-from hiprl.learning.training import TrainingSettings, _build_simulator, _training_episodes
+from hiprl.learning.training import TrainingSettings, _training_episodes
 from hiprl.learning.vocabulary import default_vocabulary
 from hiprl.resources import CONF_DIR
 from hiprl.runner.build import build
+from hiprl.runner.modes import simulator_factory
 
 ONCE_PER_RUN = ("trainer start-up", "room simulators built", "episode pool drawn")
 
@@ -111,9 +112,7 @@ def training_parts(task_name: str):
         cfg = compose(config_name="config", overrides=["mode=train", f"task={task_name}", "controller=hiprl",
                                                        "perception=gt", "navigation=mapped"])
     GlobalHydra.instance().clear()
-    from omegaconf import OmegaConf
-
-    simulator = functools.partial(_build_simulator, OmegaConf.to_container(cfg.simulator, resolve=True))
+    simulator = simulator_factory(cfg)
     return build(cfg.task), simulator, build(cfg.perception), build(cfg.navigation), build(cfg.planner)
 
 

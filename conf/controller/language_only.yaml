@@ -1,3 +1,3 @@
 # Language Only: answers from the question alone (SSPL's baseline b). The
 # checkpoint is trained by `python -m hiprl.learning.language_only`.
-_target_: hiprl.controllers.language_only.LanguageOnlyAgent
+_target_: hiprl.learning.agents.LanguageOnlyAgent

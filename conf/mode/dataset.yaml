@@ -3,7 +3,7 @@
 # other spawn seeds and poses), test (the unseen FloorPlan1..5). Resolution and renderer come from
 # the simulator group (simulator.width=128 simulator.height=128), the sampling seed from the
 # top-level `seed`. Format, resume and reading: hiprl/perception/dataset.py.
-_target_: hiprl.perception.dataset.dataset_mode
+_target_: hiprl.runner.modes.dataset_mode
 _partial_: true
 out: outputs/perception_data  # the dataset folder; a run on one made with the same options resumes it
 frames_per_room: 400          # train frames from each training room

@@ -7,7 +7,7 @@
 #   python -m hiprl mode=perception_train hydra.run.dir=outputs/perception/train
 # The final weights are perception.pt there; perception=learned loads them from
 # hiprl/perception/weights/perception.pt.
-_target_: hiprl.perception.training.perception_train_mode
+_target_: hiprl.runner.modes.perception_train_mode
 _partial_: true
 dataset: outputs/perception_data
 settings: default

@@ -3,7 +3,7 @@
 # with `+mode.a3c.total_steps=5000` (sections a3c, network, environment, imitation). resume: a
 # checkpoint or training directory to continue from; a run on an output directory that
 # already holds a checkpoint resumes from it.
-_target_: hiprl.learning.training.train_mode
+_target_: hiprl.runner.modes.train_mode
 _partial_: true
 settings: null
 resume: null

@@ -2,8 +2,9 @@
 (with an optional imitation warm start from the scripted Meta-Controller), checkpoints and
 the evaluation policy (and the Language Only model)."""
 
+from hiprl.artifacts import CheckpointError
 from hiprl.learning.a3c import A3CConfig, TrainingResult, train
-from hiprl.learning.checkpoint import CheckpointError, load_checkpoint
+from hiprl.learning.checkpoint import load_checkpoint
 from hiprl.learning.environment import EpisodeJudgement, LearningEnv, MetaObservation, RewardConfig
 from hiprl.learning.imitation import ImitationConfig, ScriptedMetaController
 from hiprl.learning.network import ANSWERS, MetaControllerNetwork, NetworkConfig

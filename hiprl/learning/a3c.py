@@ -37,9 +37,9 @@ import torch.multiprocessing as mp
 from torch.nn import functional as F
 from tqdm import tqdm
 
+from hiprl.artifacts import CheckpointError, CurveWriter, ExperimentLogger, save_checkpoint
 from hiprl.errors import ConfigError
-from hiprl.learning.checkpoint import CHECKPOINT_NAME, CheckpointError, load_checkpoint, save_checkpoint
-from hiprl.learning.curves import CurveWriter, ExperimentLogger
+from hiprl.learning.checkpoint import CHECKPOINT_NAME, FORMAT, load_checkpoint
 from hiprl.learning.environment import EnvironmentFactory, EpisodeJudgement
 from hiprl.learning.network import MetaControllerNetwork, NetworkConfig, answer_loss, observation_inputs
 from hiprl.learning.vocabulary import Vocabulary
@@ -48,6 +48,13 @@ from hiprl.learning.vocabulary import Vocabulary
 HIERARCHICAL, ENVIRONMENT, EPISODES, UPDATES, STOP = range(5)
 # Indices into each worker's row of the shared per-worker counter tensor.
 WORKER_EPISODES, WORKER_UPDATES = range(2)
+
+#: A3C's learning-curve columns, one row per logging window.
+CURVE_FIELDS: tuple[str, ...] = (
+    "hierarchical_steps", "environment_steps", "episodes", "updates", "wall_seconds",
+    "return", "success", "episode_length", "episode_learner_steps",
+    "policy_loss", "value_loss", "entropy", "answer_loss",
+)
 
 
 @dataclass(frozen=True)
@@ -300,7 +307,7 @@ class _Trainer:
         self.factory, self.run_dir, self.task, self.kind = factory, run_dir, task, kind
         self.metadata = metadata
         self.checkpoint_path = run_dir / CHECKPOINT_NAME
-        self.curves = CurveWriter(run_dir, logger)
+        self.curves = CurveWriter(run_dir, CURVE_FIELDS, "hierarchical_steps", logger)
         self.context = mp.get_context("spawn")
 
         torch.manual_seed(config.seed)
@@ -361,7 +368,7 @@ class _Trainer:
             "window": self.window, "wall_seconds": self.wall_seconds(), "a3c": asdict(self.config),
             "rng": {"python": random.getstate(), "numpy": np.random.get_state(), "torch": torch.get_rng_state()},
             "metadata": self.metadata,
-        })
+        }, FORMAT)
 
     def drain(self, wait: float = 0.0) -> None:
         while True:

@@ -1,6 +1,7 @@
 """The agents of the learning package the runner evaluates: HIP-RL (`controller=hiprl`) and
-Learning Only (`controller=learning_only`), each acting from a trained checkpoint, and the
-hierarchy under its scripted Meta-Controller (`controller=scripted`), which needs none.
+Learning Only (`controller=learning_only`), each acting from a trained checkpoint, the
+hierarchy under its scripted Meta-Controller (`controller=scripted`), which needs none, and
+Language Only (`controller=language_only`), which answers from the question alone.
 
 All have the runner's agent interface, `run_episode(sim, task, episode) ->
 EpisodeOutcome`. Without a `checkpoint` the learned ones use the one shipped for the
@@ -21,6 +22,7 @@ from hiprl.learning.environment import RewardConfig
 from hiprl.learning.hierarchical_env import DIRECT_CONTROLLERS, HierarchicalConfig, HierarchicalEnv
 from hiprl.learning.imitation import ScriptedMetaController
 from hiprl.learning.kitchen_env import EpisodeConfig, answer_value
+from hiprl.learning.language_only import DEFAULT_CHECKPOINT, LanguageOnlyModel
 from hiprl.learning.learning_only import LearningOnlyConfig, LearningOnlyEnv
 from hiprl.learning.network import ANSWERS
 from hiprl.learning.policy import Policy, load_policy, run_episode
@@ -147,3 +149,21 @@ class ScriptedHierarchyAgent(_KitchenEpisodeAgent):
         started = time.perf_counter()
         env = HierarchicalEnv(lambda scene: sim, self.perception, self.navigation, self.planner, self.config)
         return agent_outcome(env, run_episode(env, ScriptedMetaController(env, self.rounds), episode), started)
+
+
+@dataclass
+class LanguageOnlyAgent:
+    """SSPL's baseline b: the accuracy the question's wording gives away. On VSP it does
+    nothing, so it never succeeds (every VSP task needs actions)."""
+
+    checkpoint: str = str(DEFAULT_CHECKPOINT)
+    _model: LanguageOnlyModel = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        self._model = LanguageOnlyModel.load(Path(self.checkpoint))
+
+    def run_episode(self, sim: Any, task: Any, episode: Any) -> EpisodeOutcome:
+        sim.reset(episode.seed)  # judged on the room as it starts: no action was taken
+        question = getattr(episode, "question", None)
+        answer = None if question is None else self._model.answer(question)
+        return EpisodeOutcome(answer, 0, "answered" if question is not None else "stopped")

@@ -21,7 +21,7 @@ from pathlib import Path
 import torch
 from torch import nn
 
-from hiprl.learning.checkpoint import CheckpointError, read_checkpoint
+from hiprl.artifacts import CheckpointError, read_checkpoint
 from hiprl.learning.vocabulary import Vocabulary, default_vocabulary
 from hiprl.tasks.iqa import Answer, IQAEpisode, iqa_episodes, parse_question
 from hiprl.tasks.templates import QUESTION_TYPES

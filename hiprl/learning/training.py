@@ -14,7 +14,6 @@ from __future__ import annotations
 import dataclasses
 import functools
 import json
-import typing
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -23,11 +22,12 @@ from typing import Any
 import torch
 from omegaconf import OmegaConf
 
+from hiprl.artifacts import ExperimentLogger, save_checkpoint
+from hiprl.config import from_mapping
 from hiprl.controllers.navigator import NavigationConfig
 from hiprl.errors import ConfigError
 from hiprl.learning.a3c import A3CConfig, TrainingResult, train
-from hiprl.learning.checkpoint import CHECKPOINT_NAME, save_checkpoint
-from hiprl.learning.curves import ExperimentLogger
+from hiprl.learning.checkpoint import CHECKPOINT_NAME, FORMAT
 from hiprl.learning.hierarchical_env import HierarchicalConfig, HierarchicalEnv
 from hiprl.learning.imitation import ImitationConfig, warm_start
 from hiprl.learning.kitchen_env import MAP_CHANNELS, KitchenFactory
@@ -47,26 +47,6 @@ KINDS: dict[str, tuple[type, type]] = {  # controller -> (environment config, en
 }
 SECTIONS = ("a3c", "network", "environment", "imitation", "episodes")
 _NETWORK_DERIVED = ("actions", "vocabulary_size", "map_channels", "answer_head", "feature_dim", "image_size")
-
-
-def from_mapping(cls: type, values: Mapping[str, Any], where: str) -> Any:
-    """A (nested, frozen) dataclass from a mapping; unknown keys are a one-line ConfigError."""
-    hints = typing.get_type_hints(cls)
-    names = {f.name for f in dataclasses.fields(cls)}
-    unknown = sorted(set(values) - names)
-    if unknown:
-        raise ConfigError(f"{where}.{unknown[0]}: unknown key (valid keys: {', '.join(sorted(names))})")
-    converted = {}
-    for name, value in values.items():
-        if dataclasses.is_dataclass(hints[name]) and isinstance(value, Mapping):
-            value = from_mapping(hints[name], value, f"{where}.{name}")
-        elif isinstance(value, list):
-            value = tuple(value)
-        converted[name] = value
-    try:
-        return cls(**converted)
-    except TypeError as error:
-        raise ConfigError(f"{where}: {error}") from None
 
 
 @dataclass(frozen=True)
@@ -160,50 +140,7 @@ def train_controller(settings: TrainingSettings, task: Any, make_simulator: Call
         save_checkpoint(run_dir / IMITATION_CHECKPOINT, {
             "task": task.name, "kind": settings.kind, "network": network_config.to_dict(),
             "vocabulary": list(vocabulary.words), "model": initial_weights, "metadata": metadata,
-        })
+        }, FORMAT)
     return train(network_config, vocabulary, settings.a3c, factory, run_dir,
                  task=task.name, kind=settings.kind, resume_from=resume_from, logger=logger, metadata=metadata,
                  initial_weights=initial_weights)
-
-
-def _build_simulator(node: dict, scene: str) -> Any:
-    from hiprl.runner.build import build
-
-    return build(OmegaConf.create(node), scene=scene)
-
-
-def train_mode(cfg: Any, settings: str | None = None, resume: str | None = None,
-               a3c: dict | None = None, network: dict | None = None, environment: dict | None = None,
-               imitation: dict | None = None) -> dict:
-    """The run function of `mode=train`: trains the configured controller and writes its
-    checkpoint and learning curves into the Hydra output directory."""
-    from hydra.core.hydra_config import HydraConfig
-
-    from hiprl.runner.build import build
-
-    runtime = HydraConfig.get().runtime
-    run_dir = Path(runtime.output_dir)
-    kind = runtime.choices.get("controller")
-    sections = (("a3c", a3c), ("network", network), ("environment", environment), ("imitation", imitation))
-    overrides = {k: v for k, v in sections if v}
-    loaded = TrainingSettings.load(kind, settings, OmegaConf.to_container(OmegaConf.create(overrides)))
-    logger = build(cfg.logger)
-    logger.start(run_dir, name=run_dir.name, config=OmegaConf.to_container(cfg, resolve=True))
-    task = build(cfg.task)
-    try:
-        result = train_controller(
-            loaded, task,
-            functools.partial(_build_simulator, OmegaConf.to_container(cfg.simulator, resolve=True)),
-            build(cfg.perception), build(cfg.navigation), build(cfg.planner), run_dir, logger, resume,
-        )
-        summary = {"kind": kind, "task": task.name,
-                   "hierarchical_steps": result.hierarchical_steps, "environment_steps": result.environment_steps,
-                   "episodes": result.episodes, "updates": result.updates,
-                   "wall_seconds": round(result.wall_seconds, 1), "checkpoint": str(result.checkpoint)}
-        (run_dir / "training.json").write_text(json.dumps(summary, indent=2) + "\n")
-        logger.summary(summary)
-    finally:
-        logger.finish()
-    print(f"trained {kind} for {result.hierarchical_steps} steps ({result.episodes} episodes, "
-          f"{result.wall_seconds:.0f} s): {result.checkpoint}")
-    return summary

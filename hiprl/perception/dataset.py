@@ -44,20 +44,18 @@ import os
 import time
 import zipfile
 import zlib
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import torch
-from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
 from hiprl.errors import ConfigError
 from hiprl.ontology import IQUAD_CLASSES
 from hiprl.perception.detector import iquad_class_of_instance
-from hiprl.runner.build import build
 from hiprl.sim.layout import SCENES, TEST_SCENES, TRAIN_SCENES, load_layout
 from hiprl.sim.types import GRID_SIZE, HORIZONS, ROTATION_STEP, Action, AgentPose
 from hiprl.tasks.splits import SEED_POOL_SIZE, SPLITS
@@ -273,15 +271,15 @@ def render_frame(simulator: Any, plan: FramePlan) -> dict[str, Any]:
 class _RoomSimulators:
     """One simulator at a time, for the room being rendered (frames run room by room)."""
 
-    def __init__(self, node: Mapping[str, Any]):
-        self._node = OmegaConf.create(dict(node))
+    def __init__(self, make_simulator: Callable[[str], Any]):
+        self._make_simulator = make_simulator
         self.scene: str | None = None
         self.simulator: Any = None
 
     def get(self, scene: str) -> Any:
         if scene != self.scene:
             self.close()
-            self.simulator, self.scene = build(self._node, scene=scene), scene
+            self.simulator, self.scene = self._make_simulator(scene), scene
         return self.simulator
 
     def close(self) -> None:
@@ -415,14 +413,16 @@ def _previous_manifest(root: Path, spec: DatasetSpec) -> Manifest | None:
     return previous
 
 
-def build_dataset(out: str | Path, spec: DatasetSpec, progress: bool = True) -> dict[str, Any]:
-    """Render `spec` into `out`, keeping the shards a previous run with the same options wrote;
-    returns a summary (frames per split, frames rendered and kept, seconds, frames/s)."""
+def build_dataset(out: str | Path, spec: DatasetSpec, make_simulator: Callable[[str], Any],
+                  progress: bool = True) -> dict[str, Any]:
+    """Render `spec` into `out` with simulators `make_simulator(scene)` builds (of `spec.simulator`'s
+    options), keeping the shards a previous run with the same options wrote; returns a summary
+    (frames per split, frames rendered and kept, seconds, frames/s)."""
     root = Path(out)
     previous = _previous_manifest(root, spec)
     shards = spec.shards()
     total = sum(shard.frames for shard in shards)
-    simulators = _RoomSimulators(spec.simulator)
+    simulators = _RoomSimulators(make_simulator)
     started = time.perf_counter()
     rendered = 0
     try:
@@ -459,23 +459,6 @@ def build_dataset(out: str | Path, spec: DatasetSpec, progress: bool = True) -> 
     seconds = time.perf_counter() - started
     return {"out": str(root), "frames": manifest.frames, "rendered": rendered, "kept": total - rendered,
             "seconds": round(seconds, 1), "frames_per_second": round(rendered / seconds, 1) if rendered else None}
-
-
-def dataset_mode(cfg: DictConfig, *, out: str, frames_per_room: int, val_frames_per_room: int,
-                 test_frames_per_room: int, shard_size: int, rooms: list[str] | None, progress: bool) -> dict:
-    """The run function of `mode=dataset` (options: conf/mode/dataset.yaml): renders the perception
-    dataset with the configured simulator (its resolution and renderer) and the top-level seed."""
-    spec = DatasetSpec(
-        simulator=OmegaConf.to_container(cfg.simulator, resolve=True), seed=cfg.seed,
-        frames_per_room=frames_per_room, val_frames_per_room=val_frames_per_room,
-        test_frames_per_room=test_frames_per_room, shard_size=shard_size,
-        rooms=None if rooms is None else tuple(rooms),
-    )
-    summary = build_dataset(out, spec, progress=progress)
-    speed = f", {summary['frames_per_second']} frames/s" if summary["rendered"] else ""
-    print(f"dataset {summary['out']}: {', '.join(f'{n} {s}' for s, n in summary['frames'].items())} frames "
-          f"({summary['rendered']} rendered, {summary['kept']} kept{speed})")
-    return summary
 
 
 # -- reading ------------------------------------------------------------------------------------

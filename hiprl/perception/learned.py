@@ -23,8 +23,8 @@ from typing import Any
 import numpy as np
 import torch
 
+from hiprl.artifacts import CheckpointError, read_checkpoint
 from hiprl.errors import ConfigError
-from hiprl.learning.checkpoint import CheckpointError, read_checkpoint
 from hiprl.ontology import IQUAD_CLASSES
 from hiprl.perception.detector import Detection, box_of_pixels
 from hiprl.perception.geometry import Intrinsics

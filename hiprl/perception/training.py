@@ -47,12 +47,11 @@ from torch.nn import functional as F
 from torch.utils.data import DataLoader, Dataset
 from tqdm import tqdm
 
+from hiprl.artifacts import CurveWriter, ExperimentLogger, read_checkpoint, save_checkpoint
+from hiprl.config import from_mapping
 from hiprl.errors import ConfigError
-from hiprl.learning.checkpoint import read_checkpoint, save_checkpoint
-from hiprl.learning.curves import CurveWriter, ExperimentLogger
-from hiprl.learning.training import from_mapping
 from hiprl.ontology import IQUAD_CLASSES
-from hiprl.perception.learned import DATASET_COMMAND, DEFAULT_WEIGHTS, WEIGHTS_FORMAT
+from hiprl.perception.learned import DATASET_COMMAND, WEIGHTS_FORMAT
 from hiprl.perception.networks import (
     PerceptionNetwork,
     PerceptionNetworkConfig,
@@ -364,7 +363,7 @@ def train_perception(config: PerceptionTrainingConfig, train_frames: Dataset, va
         return final_fraction + (1.0 - final_fraction) * 0.5 * (1.0 + math.cos(math.pi * min(progress, 1.0)))
 
     scheduler = torch.optim.lr_scheduler.LambdaLR(optimizer, learning_rate_factor)
-    curves = CurveWriter(run_dir, logger, fields=CURVE_FIELDS, step_key="step")
+    curves = CurveWriter(run_dir, CURVE_FIELDS, "step", logger)
     checkpoint_path = run_dir / TRAINING_CHECKPOINT
     step, wall_seconds, window, metrics = 0, 0.0, {name: 0.0 for name in (*LOSSES, "steps")}, {}
     # What a resumed run must share with the one that wrote the checkpoint.
@@ -437,30 +436,3 @@ def dataset_splits(root: str, image_size: Sequence[int]) -> tuple[Dataset, Datas
     from hiprl.perception.dataset import FrameDataset  # only a real run reads a dataset folder
 
     return FrameDataset(root, "train", image_size), FrameDataset(root, "val", image_size)
-
-
-def perception_train_mode(cfg: Any, dataset: str, settings: str = "default", training: dict | None = None) -> dict:
-    """The run function of `mode=perception_train`: trains the perception network on `dataset`
-    (frames of the simulator's size, which the weights are then for) into the Hydra output
-    directory, resuming there when it holds a checkpoint."""
-    from hydra.core.hydra_config import HydraConfig
-
-    from hiprl.runner.build import build
-
-    config = load_training_config(settings, OmegaConf.to_container(OmegaConf.create(training or {})))
-    train_frames, val_frames = dataset_splits(dataset, [cfg.simulator.height, cfg.simulator.width])
-    hydra_config = HydraConfig.get()
-    run_dir = Path(hydra_config.runtime.output_dir)
-    command = " ".join(["python -m hiprl", *hydra_config.overrides.task])
-    logger = build(cfg.logger)
-    logger.start(run_dir, name=run_dir.name, config={"training": config.to_dict(), "dataset": str(dataset)})
-    try:
-        result = train_perception(config, train_frames, val_frames, run_dir, logger, command)
-        summary = {"weights": str(result.weights), "steps": result.steps, "command": command, **result.metrics}
-        (run_dir / "perception_training.json").write_text(json.dumps(summary, indent=2) + "\n")
-        logger.summary(summary)
-    finally:
-        logger.finish()
-    print(f"trained perception for {result.steps} steps: {result.weights} (perception=learned loads "
-          f"{DEFAULT_WEIGHTS}, or perception.checkpoint={result.weights})")
-    return summary

@@ -6,6 +6,7 @@ from typing import Any
 
 from hydra.errors import InstantiationException
 from hydra.utils import instantiate
+from omegaconf import OmegaConf
 
 from hiprl.errors import ConfigError, HiprlError
 from hiprl.runner.validate import import_target, parameters_of
@@ -26,6 +27,12 @@ def build(node: Any, **runtime_kwargs: Any) -> Any:
         if isinstance(cause, ValueError):
             raise ConfigError(f"{node.get('_target_', '?')}: {cause}") from None
         raise
+
+
+def build_simulator(node: dict, scene: str) -> Any:
+    """A simulator of `scene` from a plain (resolved) simulator node: what a picklable
+    simulator factory, `functools.partial(build_simulator, node)`, calls in a worker process."""
+    return build(OmegaConf.create(node), scene=scene)
 
 
 #: Components a controller may ask for by naming them as parameters.

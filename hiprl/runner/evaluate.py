@@ -33,47 +33,11 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
-from hiprl.errors import ConfigError
 from hiprl.runner.build import build, build_agent
+from hiprl.runner.references import episode_key, load_reference_rows
 from hiprl.tasks.metrics import EpisodeRecord, summarize
 
 SIMULATORS_KEPT = 5  # rooms whose simulator a worker keeps built (the unseen split has 5)
-
-
-REFERENCE_KEYS = ("shortest_path_length", "reference_success", "baseline_success")
-
-
-def reference_rows_path(location: str) -> Path:
-    """episodes.jsonl of an earlier evaluation, given it or its output directory."""
-    path = Path(location)
-    if path.is_dir():
-        path = path / "episodes.jsonl"
-    if not path.is_file():
-        raise ConfigError(f"eval.reference_from={location}: no episodes.jsonl there (give an earlier "
-                          f"evaluation's output directory or its episodes.jsonl)")
-    return path
-
-
-def _episode_key(scene: str, seed: int, text: str) -> tuple[str, int, str]:
-    return scene, int(seed), text
-
-
-def load_reference_rows(location: str, task: Any, episodes: list[Any]) -> dict[tuple[str, int, str], dict]:
-    """The reference and baseline results of `episodes` in an earlier evaluation, by episode.
-    A one-line ConfigError when that evaluation lacks any of them."""
-    path = reference_rows_path(location)
-    rows = {}
-    for line in path.read_text().splitlines():
-        if line.strip():
-            row = json.loads(line)
-            if task.text_field in row and all(key in row for key in REFERENCE_KEYS):
-                rows[_episode_key(row["scene"], row["seed"], row[task.text_field])] = {k: row[k] for k in REFERENCE_KEYS}
-    missing = [e for e in episodes if _episode_key(e.scene, e.seed, getattr(e, task.text_field)) not in rows]
-    if missing:
-        raise ConfigError(f"eval.reference_from={location}: {len(missing)} of the {len(episodes)} episodes are not "
-                          f"in {path.name} (first: {missing[0].scene} seed {missing[0].seed}); it must be an "
-                          f"evaluation of the same {task.name} task, split and seed")
-    return rows
 
 
 class EpisodeWorker:
@@ -110,7 +74,7 @@ class EpisodeWorker:
         outcome = self.agent.run_episode(simulator, self.task, episode)
         record = self.task.score(episode, outcome, simulator.metadata())
         if self.reference_rows is not None:
-            known = self.reference_rows[_episode_key(episode.scene, episode.seed, getattr(episode, self.task.text_field))]
+            known = self.reference_rows[episode_key(episode.scene, episode.seed, getattr(episode, self.task.text_field))]
         else:
             known = self._run_reference_and_baseline(simulator, episode, outcome, record)
         row = replace(record, shortest_path_length=known["shortest_path_length"]).to_dict()

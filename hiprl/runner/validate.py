@@ -19,6 +19,7 @@ from typing import Any, Literal, Union
 from omegaconf import DictConfig, ListConfig, OmegaConf
 
 from hiprl.errors import ConfigError
+from hiprl.runner.references import reference_rows_path
 
 COMPONENT_GROUPS: tuple[str, ...] = (
     "task", "simulator", "perception", "navigation", "planner", "controller", "mode", "logger",
@@ -121,6 +122,4 @@ def validate_config(cfg: DictConfig) -> None:
     validate_component("eval.reference", cfg.eval.reference)
     validate_component("eval.baseline", cfg.eval.baseline)
     if cfg.eval.reference_from is not None:
-        from hiprl.runner.evaluate import reference_rows_path
-
         reference_rows_path(cfg.eval.reference_from)

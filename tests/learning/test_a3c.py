@@ -15,8 +15,9 @@ import pytest
 import torch
 from bandit_env import IMAGE_SIZE, BanditEnv, BanditFactory
 
+from hiprl.artifacts import CheckpointError
 from hiprl.learning.a3c import A3CConfig, train
-from hiprl.learning.checkpoint import CheckpointError, load_checkpoint
+from hiprl.learning.checkpoint import load_checkpoint
 from hiprl.learning.network import NetworkConfig
 from hiprl.learning.policy import load_policy, run_episode
 from hiprl.learning.vocabulary import default_vocabulary

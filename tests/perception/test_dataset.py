@@ -3,6 +3,7 @@ seeded and resumable, and a bad folder or bad options fail in one line."""
 
 from __future__ import annotations
 
+import functools
 import json
 import shlex
 import shutil
@@ -22,7 +23,6 @@ from hiprl.perception.dataset import (
     DatasetSpec,
     FrameDataset,
     FramePlan,
-    build_dataset,
     open_dataset,
     plan_frame,
     render_frame,
@@ -30,6 +30,7 @@ from hiprl.perception.dataset import (
 )
 from hiprl.perception.detector import iquad_class_of_instance
 from hiprl.runner.app import check_command_line
+from hiprl.runner.build import build_simulator
 from hiprl.sim.kitchen import KitchenSimulator
 from hiprl.sim.layout import load_layout
 from hiprl.sim.types import HORIZONS, Action, AgentPose
@@ -37,6 +38,12 @@ from hiprl.sim.types import HORIZONS, Action, AgentPose
 SIZE = 32
 SIMULATOR = {"_target_": "hiprl.sim.kitchen.KitchenSimulator", "width": SIZE, "height": SIZE}
 TRAIN_ROOM, TEST_ROOM = "FloorPlan6", "FloorPlan1"
+
+
+def build_dataset(root: Path, spec: DatasetSpec) -> dict:
+    """The dataset of `spec` in `root`, rendered by simulators of the spec's own options."""
+    return dataset.build_dataset(root, spec, functools.partial(build_simulator, spec.simulator),
+                                 progress=False)
 
 
 def tiny_spec(**changes) -> DatasetSpec:
@@ -49,7 +56,7 @@ def tiny_spec(**changes) -> DatasetSpec:
 @pytest.fixture(scope="module")
 def tiny(tmp_path_factory) -> Path:
     root = tmp_path_factory.mktemp("perception") / "data"
-    summary = build_dataset(root, tiny_spec(), progress=False)
+    summary = build_dataset(root, tiny_spec())
     assert summary["rendered"] == 12 and summary["kept"] == 0
     return root
 
@@ -110,7 +117,7 @@ def test_a_frame_that_opens_opens_its_receptacle_by_the_rules():
 
 def test_same_options_give_identical_shards(tiny, tmp_path):
     again = tmp_path / "again"
-    build_dataset(again, tiny_spec(), progress=False)
+    build_dataset(again, tiny_spec())
     first, second = manifest_of(tiny), manifest_of(again)
     assert [s["sha256"] for s in first["shards"]] == [s["sha256"] for s in second["shards"]]
     for entry in first["shards"]:
@@ -129,12 +136,12 @@ def test_a_killed_run_keeps_its_shards_and_renders_only_the_rest(tiny, tmp_path,
 
     monkeypatch.setattr(dataset, "render_frame", killed_after_five)
     with pytest.raises(KeyboardInterrupt):
-        build_dataset(root, tiny_spec(), progress=False)
+        build_dataset(root, tiny_spec())
     assert not manifest_of(root)["complete"]
     with pytest.raises(ConfigError, match="incomplete"):
         open_dataset(root)
     monkeypatch.setattr(dataset, "render_frame", render)
-    summary = build_dataset(root, tiny_spec(), progress=False)
+    summary = build_dataset(root, tiny_spec())
     assert summary["kept"] == 4 and summary["rendered"] == 8  # the first shard survived the kill
     assert manifest_of(root)["shards"] == manifest_of(tiny)["shards"]
     open_dataset(root)
@@ -149,7 +156,7 @@ def test_only_missing_or_corrupt_shards_are_rendered_again(tiny, tmp_path):
     corrupt = root / "test/shard-00000.npz"
     corrupt.write_bytes(corrupt.read_bytes()[:-10])
     untouched = {name: (root / name).stat().st_mtime_ns for name in ("train/shard-00000.npz", "val/shard-00000.npz")}
-    summary = build_dataset(root, tiny_spec(), progress=False)
+    summary = build_dataset(root, tiny_spec())
     assert summary["rendered"] == 2 + 3 and summary["kept"] == 4 + 3
     assert {name: (root / name).stat().st_mtime_ns for name in untouched} == untouched
     assert manifest_of(root)["shards"] == manifest_of(tiny)["shards"] and manifest_of(root)["complete"]
@@ -164,7 +171,7 @@ def test_only_missing_or_corrupt_shards_are_rendered_again(tiny, tmp_path):
 def test_other_options_on_a_dataset_folder_are_refused(tiny, change, named):
     before = (tiny / "manifest.json").read_bytes()
     with pytest.raises(ConfigError) as raised:
-        build_dataset(tiny, tiny_spec(**change), progress=False)
+        build_dataset(tiny, tiny_spec(**change))
     message = str(raised.value)
     assert "\n" not in message and named in message and "another mode.out" in message and "delete" in message
     assert (tiny / "manifest.json").read_bytes() == before
@@ -264,14 +271,14 @@ def test_a_folder_of_another_image_size_fails_naming_the_size(tiny):
 ])
 def test_bad_options_fail_in_one_line(tmp_path, change, named):
     with pytest.raises(ConfigError) as raised:
-        build_dataset(tmp_path / "data", tiny_spec(**change), progress=False)
+        build_dataset(tmp_path / "data", tiny_spec(**change))
     assert "\n" not in str(raised.value) and named in str(raised.value)
     assert not (tmp_path / "data").exists()
 
 
 def test_a_bad_simulator_option_fails_before_anything_is_written(tmp_path):
     with pytest.raises(ConfigError, match="width"):
-        build_dataset(tmp_path / "data", tiny_spec(simulator={**SIMULATOR, "width": 0}), progress=False)
+        build_dataset(tmp_path / "data", tiny_spec(simulator={**SIMULATOR, "width": 0}))
     assert not (tmp_path / "data").exists()
 
 

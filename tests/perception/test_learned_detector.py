@@ -12,7 +12,7 @@ from synthetic_views import intrinsics, render
 from test_networks import perfect_outputs
 from test_perception_training import TINY_NETWORK, synthetic_frames
 
-from hiprl.learning.checkpoint import CheckpointError
+from hiprl.artifacts import CheckpointError
 from hiprl.ontology import IQUAD_CLASSES
 from hiprl.perception import Detector, GroundTruthDetector, iquad_class_of_instance
 from hiprl.perception.learned import LearnedDetector

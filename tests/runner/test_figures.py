@@ -5,12 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hiprl.learning.curves import CurveWriter
+from hiprl.artifacts import CurveWriter
+from hiprl.learning.a3c import CURVE_FIELDS
 from hiprl.runner.figures import Curve, learning_curve_figure, main, trailing_mean
 
 
 def write_run(run_dir, scores):
-    writer = CurveWriter(run_dir)
+    writer = CurveWriter(run_dir, CURVE_FIELDS, "hierarchical_steps")
     for index, score in enumerate(scores):
         writer.write({"hierarchical_steps": 100 * (index + 1), "episodes": 20 * (index + 1), "success": score,
                       "return": 2 * score - 1})

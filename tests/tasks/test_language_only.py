@@ -1,9 +1,12 @@
 import pytest
 import torch
 
-from hiprl.learning.checkpoint import CheckpointError
+from hiprl.artifacts import CheckpointError
 from hiprl.learning.language_only import (
-    DEFAULT_CHECKPOINT, LanguageOnlyModel, accuracy_by_type, train_language_only,
+    DEFAULT_CHECKPOINT,
+    LanguageOnlyModel,
+    accuracy_by_type,
+    train_language_only,
 )
 from hiprl.tasks import iqa_episodes
 

@@ -1,4 +1,4 @@
-"""Learning curves: one row per logging window, against hierarchical and environment steps.
+"""Learning curves: one row per logging window of a training loop.
 
 Rows go to `learning_curve.jsonl` and `learning_curve.csv` in the run
 directory, and to an experiment logger (the runner's NullLogger or
@@ -13,22 +13,16 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any, Protocol
 
-CURVE_FIELDS: tuple[str, ...] = (
-    "hierarchical_steps", "environment_steps", "episodes", "updates", "wall_seconds",
-    "return", "success", "episode_length", "episode_learner_steps",
-    "policy_loss", "value_loss", "entropy", "answer_loss",
-)
-
 
 class ExperimentLogger(Protocol):
     def log(self, values: dict[str, float], step: int) -> None: ...
 
 
 class CurveWriter:
-    """Rows of `fields`, counted by `step_key` (A3C's by default; other training loops name theirs)."""
+    """Rows of `fields`, counted by `step_key` (A3C counts hierarchical steps, perception training its steps)."""
 
-    def __init__(self, run_dir: str | Path, logger: ExperimentLogger | None = None,
-                 fields: tuple[str, ...] = CURVE_FIELDS, step_key: str = "hierarchical_steps") -> None:
+    def __init__(self, run_dir: str | Path, fields: tuple[str, ...], step_key: str,
+                 logger: ExperimentLogger | None = None) -> None:
         run_dir = Path(run_dir)
         run_dir.mkdir(parents=True, exist_ok=True)
         self.jsonl_path = run_dir / "learning_curve.jsonl"
