@@ -32,11 +32,24 @@ class Split(str, Enum):
     unseen = "unseen"
 
 
+class Backend(str, Enum):
+    """Where evaluation episodes (`eval.backend`) and A3C workers (`mode.a3c.backend`) run:
+    local processes, or Ray actors on a local Ray instance or a cluster."""
+
+    local = "local"
+    ray = "ray"
+
+
 @dataclass
 class EvalConfig:
     episodes: int = 20
-    workers: int = 1  # processes that run episodes in parallel
+    workers: int = 1  # processes (or Ray actors) that run episodes in parallel
     progress: bool = True  # show a progress bar
+    backend: Backend = Backend.local  # local processes, or ray (pip install 'hiprl[ray]')
+    # The Ray cluster eval.backend=ray runs on: null is Ray's default (RAY_ADDRESS, else the
+    # cluster `ray start` last started on this machine, else a new local instance), or an
+    # address such as auto, HOST:6379 or ray://HOST:10001.
+    ray_address: Optional[str] = None  # noqa: UP045
     # Controllers every episode is also run with: the reference's path length is
     # the episode's shortest-path estimate l_i (SPL), the baseline's accuracy is
     # SSPL's b. Chosen in conf/config.yaml's defaults list.

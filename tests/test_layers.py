@@ -10,9 +10,9 @@ import hiprl
 
 PACKAGE = Path(hiprl.__file__).parent
 # Bottom to top. The shared modules at the package's root (errors, resources, ontology,
-# config) and the artifacts package sit under every layer.
+# config, ray_support) and the artifacts package sit under every layer.
 LAYERS = ("sim", "tasks", "knowledge", "perception", "planning", "controllers", "learning", "runner")
-SHARED = {"errors", "resources", "ontology", "config", "artifacts"}
+SHARED = {"errors", "resources", "ontology", "config", "artifacts", "ray_support"}
 
 
 def imported_subpackages(path: Path) -> set[str]:

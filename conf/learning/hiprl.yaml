@@ -20,6 +20,8 @@ a3c:
   seed: 0
   device: cpu              # cpu, cuda or auto
   progress: true
+  backend: local           # local (worker processes) or ray (Ray actors: pip install 'hiprl[ray]')
+  ray_address: null        # backend=ray: null (local instance / RAY_ADDRESS), auto, HOST:6379, ray://HOST:10001
 network:
   word_dim: 32
   text_dim: 64             # question / task embedding (GRU over words)

@@ -8,8 +8,11 @@ The loop, per worker process (Mnih et al. 2016, as the paper trains HIP-RL):
      loss = policy gradient with the advantage + value regression
      - entropy bonus + (IQA) the answer's cross entropy on the episode's last state;
   4. clip the gradient, hand it to the shared network, step the shared Adam.
-Workers run on CPU cores (`workers` processes; 1 runs in this process);
-`device` puts each worker's forward/backward on a GPU when one is asked for.
+Steps 1-3 are `RolloutWorker.rollout`, step 4 is `apply_rollout`. Workers run
+on CPU cores (`workers` processes sharing the model's memory, Hogwild-style;
+1 runs in this process), or with `backend="ray"` as Ray actors that return
+their gradients to this process (hiprl.learning.a3c_ray); `device` puts each
+worker's forward/backward on a GPU when one is asked for.
 
 Everything a run needs to go on is in its checkpoint: weights, optimiser
 statistics, step counters, each worker's episode and update counters (the
@@ -18,7 +21,8 @@ i of worker w is the factory's deterministic `episode(w, i)`), the learning
 curve window in progress and the process RNG states. With one worker a
 resumed run is step-for-step the run that was killed, because checkpoints are
 taken at episode ends; with several, episodes in flight at the checkpoint
-restart from their beginning.
+restart from their beginning. Both backends write the same checkpoints, so a
+run goes on under either.
 """
 
 from __future__ import annotations
@@ -43,6 +47,7 @@ from hiprl.learning.checkpoint import CHECKPOINT_NAME, FORMAT, load_checkpoint
 from hiprl.learning.environment import EnvironmentFactory, EpisodeJudgement
 from hiprl.learning.network import MetaControllerNetwork, NetworkConfig, answer_loss, observation_inputs
 from hiprl.learning.vocabulary import Vocabulary
+from hiprl.ray_support import require_ray
 
 # Indices into the shared counter tensor (STOP is a flag: the trainer asks workers to finish).
 HIERARCHICAL, ENVIRONMENT, EPISODES, UPDATES, STOP = range(5)
@@ -76,6 +81,8 @@ class A3CConfig:
     seed: int = 0
     device: str = "cpu"  # "cpu", "cuda" or "auto" (cuda when there is one)
     progress: bool = True
+    backend: str = "local"  # "local": worker processes; "ray": Ray actors (pip install 'hiprl[ray]')
+    ray_address: str | None = None  # backend=ray: the cluster (None: Ray's default, as eval.ray_address)
 
     def __post_init__(self) -> None:
         positive = ("total_steps", "workers", "rollout_steps", "checkpoint_every", "log_every")
@@ -93,6 +100,10 @@ class A3CConfig:
             raise ConfigError(f"a3c.device={self.device!r}: expected cpu, cuda or auto")
         if self.device == "cuda" and not torch.cuda.is_available():
             raise ConfigError("a3c.device=cuda but no CUDA device is available (use cpu or auto)")
+        if self.backend not in ("local", "ray"):
+            raise ConfigError(f"a3c.backend={self.backend!r}: expected local or ray")
+        if self.backend == "ray":
+            require_ray("a3c.backend=ray")
 
     @property
     def worker_device(self) -> str:
@@ -194,86 +205,133 @@ def _update_seed(seed: int, worker: int, update: int) -> int:
     return int(np.random.SeedSequence([seed, worker, update]).generate_state(1)[0])
 
 
-def _run_worker(worker: int, shared: _Shared, network_config: NetworkConfig, vocabulary: Vocabulary,
-                config: A3CConfig, factory: EnvironmentFactory, after_episode=None, after_update=None) -> None:
-    """One A3C worker until the shared step counter reaches `total_steps` (or the trainer says stop).
-    In-process training only: `after_episode` lets the trainer log and checkpoint,
-    `after_update` lets it stop at its time limit within a long episode."""
-    device = config.worker_device
-    env = factory.make_env(worker)
-    mismatch = network_config.mismatch(env)
-    if mismatch is not None:
-        raise ConfigError(f"the training environment has {mismatch}")
-    local = MetaControllerNetwork(network_config).to(device)
-    observation = env.reset(factory.episode(worker, int(shared.worker_counters[worker, WORKER_EPISODES])))
-    hidden = local.initial_hidden().to(device)
-    episode_return = 0.0
+@dataclass
+class Rollout:
+    """What a worker hands the shared optimiser after one rollout: its gradient (on the CPU,
+    one entry per parameter, None where the rollout gave it none) and what the trainer logs."""
 
-    while int(shared.counters[HIERARCHICAL]) < config.total_steps and not int(shared.counters[STOP]):
-        local.load_state_dict(shared.model.state_dict())
-        generator = torch.Generator().manual_seed(
-            _update_seed(config.seed, worker, int(shared.worker_counters[worker, WORKER_UPDATES]))
-        )
+    gradients: list[torch.Tensor | None]
+    learner_steps: int
+    environment_steps: int
+    losses: dict[str, float | None]  # policy_loss, value_loss, entropy (per step), answer_loss
+    episode: dict[str, float] | None  # the episode's stats when the rollout ended it, else None
+
+    @property
+    def done(self) -> bool:
+        return self.episode is not None
+
+
+class RolloutWorker:
+    """One A3C worker's environment, copy of the network and episode in progress: steps 1-3
+    of the loop, the same for worker processes (`_run_worker`) and Ray actors (a3c_ray)."""
+
+    def __init__(self, worker: int, network_config: NetworkConfig, vocabulary: Vocabulary,
+                 config: A3CConfig, factory: EnvironmentFactory) -> None:
+        self.worker, self.vocabulary, self.config, self.factory = worker, vocabulary, config, factory
+        self.device = config.worker_device
+        self.env = factory.make_env(worker)
+        mismatch = network_config.mismatch(self.env)
+        if mismatch is not None:
+            raise ConfigError(f"the training environment has {mismatch}")
+        self.network = MetaControllerNetwork(network_config).to(self.device)
+        self.observation: Any = None  # None: the next rollout starts an episode
+
+    def rollout(self, weights: dict[str, torch.Tensor], update: int, episode: int) -> Rollout:
+        """Act from `weights` for up to `rollout_steps` steps, sampling with the RNG of this
+        worker's update number `update`; `episode` is the index of the episode to start
+        when none is in progress. Returns the clipped gradient of the rollout's loss."""
+        config, device, network = self.config, self.device, self.network
+        if self.observation is None:
+            self.observation = self.env.reset(self.factory.episode(self.worker, episode))
+            self.hidden = network.initial_hidden().to(device)
+            self.episode_return = 0.0
+        network.load_state_dict(weights)
+        generator = torch.Generator().manual_seed(_update_seed(config.seed, self.worker, update))
         steps: list[RolloutStep] = []
         done, outcome, environment_steps = False, None, 0
         for _ in range(config.rollout_steps):
-            out = local(observation_inputs(observation, vocabulary, device), hidden)
+            out = network(observation_inputs(self.observation, self.vocabulary, device), self.hidden)
             log_prob_all = F.log_softmax(out.policy_logits, dim=1)
             action = int(torch.multinomial(log_prob_all.exp().cpu(), 1, generator=generator))
             answer = int(out.answer_logits.argmax()) if out.answer_logits is not None else None
-            observation, reward, done, info = env.step(action, answer)
+            self.observation, reward, done, info = self.env.step(action, answer)
             steps.append(RolloutStep(
                 log_prob=log_prob_all[0, action], entropy=-(log_prob_all.exp() * log_prob_all).sum(),
                 value=out.value[0], reward=float(reward), answer_logits=out.answer_logits,
             ))
             environment_steps += int(info["primitive_steps"])
-            episode_return += float(reward)
-            hidden = out.hidden
+            self.episode_return += float(reward)
+            self.hidden = out.hidden
             if done:
                 outcome = info["outcome"]
                 break
 
         with torch.no_grad():
-            bootstrap = 0.0 if done else float(local(observation_inputs(observation, vocabulary, device), hidden).value)
+            bootstrap = 0.0 if done else float(
+                network(observation_inputs(self.observation, self.vocabulary, device), self.hidden).value)
         terms = rollout_loss(steps, bootstrap, outcome.true_answer if done else None, config)
-
-        local.zero_grad()
+        network.zero_grad()
         terms.total.backward()
-        torch.nn.utils.clip_grad_norm_(local.parameters(), config.max_grad_norm)
-        with shared.lock:
-            for shared_param, local_param in zip(shared.model.parameters(), local.parameters()):
-                # The answer head has no gradient in a rollout that did not end an episode.
-                grad = local_param.grad
-                shared_param.grad = None if grad is None else grad.detach().cpu().clone()
-            shared.optimizer.step()
-            shared.counters[HIERARCHICAL] += len(steps)
-            shared.counters[ENVIRONMENT] += environment_steps
-            shared.counters[UPDATES] += 1
-            shared.worker_counters[worker, WORKER_UPDATES] += 1
-            if done:
-                shared.counters[EPISODES] += 1
-                shared.worker_counters[worker, WORKER_EPISODES] += 1
-            counts = {"hierarchical_steps": int(shared.counters[HIERARCHICAL]),
-                     "environment_steps": int(shared.counters[ENVIRONMENT]),
-                     "episodes": int(shared.counters[EPISODES]), "updates": int(shared.counters[UPDATES])}
-            shared.messages.put(("update", {
-                **counts, "policy_loss": terms.policy.item(), "value_loss": terms.value.item(),
-                "entropy": terms.entropy.item() / len(steps),
-                "answer_loss": terms.answer.item() if terms.answer is not None else None,
-            }))
-            if done:
-                shared.messages.put(("episode", {**counts, **_episode_stats(outcome, episode_return)}))
+        torch.nn.utils.clip_grad_norm_(network.parameters(), config.max_grad_norm)
+        # The answer head has no gradient in a rollout that did not end an episode.
+        gradients = [None if p.grad is None else p.grad.detach().cpu().clone() for p in network.parameters()]
+        losses = {"policy_loss": terms.policy.item(), "value_loss": terms.value.item(),
+                  "entropy": terms.entropy.item() / len(steps),
+                  "answer_loss": terms.answer.item() if terms.answer is not None else None}
+        episode_stats = _episode_stats(outcome, self.episode_return) if done else None
+        if done:
+            self.observation = None
+        else:
+            self.hidden = self.hidden.detach()
+        return Rollout(gradients, len(steps), environment_steps, losses, episode_stats)
 
+
+def apply_rollout(shared: _Shared, worker: int, rollout: Rollout) -> None:
+    """Step 4: step the shared Adam with a worker's gradient, count the rollout and report it
+    on the message queue. The caller holds `shared.lock`."""
+    for shared_param, grad in zip(shared.model.parameters(), rollout.gradients):
+        shared_param.grad = grad
+    shared.optimizer.step()
+    shared.counters[HIERARCHICAL] += rollout.learner_steps
+    shared.counters[ENVIRONMENT] += rollout.environment_steps
+    shared.counters[UPDATES] += 1
+    shared.worker_counters[worker, WORKER_UPDATES] += 1
+    if rollout.done:
+        shared.counters[EPISODES] += 1
+        shared.worker_counters[worker, WORKER_EPISODES] += 1
+    counts = {"hierarchical_steps": int(shared.counters[HIERARCHICAL]),
+              "environment_steps": int(shared.counters[ENVIRONMENT]),
+              "episodes": int(shared.counters[EPISODES]), "updates": int(shared.counters[UPDATES])}
+    shared.messages.put(("update", {**counts, **rollout.losses}))
+    if rollout.done:
+        shared.messages.put(("episode", {**counts, **rollout.episode}))
+
+
+def next_rollout(shared: _Shared, worker: int) -> dict[str, int]:
+    """The counters a worker's next rollout runs with: its update number (which seeds its
+    sampling) and the index of the episode it starts if it has none in progress."""
+    return {"update": int(shared.worker_counters[worker, WORKER_UPDATES]),
+            "episode": int(shared.worker_counters[worker, WORKER_EPISODES])}
+
+
+def training_goes_on(shared: _Shared, config: A3CConfig) -> bool:
+    return int(shared.counters[HIERARCHICAL]) < config.total_steps and not int(shared.counters[STOP])
+
+
+def _run_worker(worker: int, shared: _Shared, network_config: NetworkConfig, vocabulary: Vocabulary,
+                config: A3CConfig, factory: EnvironmentFactory, after_episode=None, after_update=None) -> None:
+    """One A3C worker until the shared step counter reaches `total_steps` (or the trainer says stop).
+    In-process training only: `after_episode` lets the trainer log and checkpoint,
+    `after_update` lets it stop at its time limit within a long episode."""
+    rollouts = RolloutWorker(worker, network_config, vocabulary, config, factory)
+    while training_goes_on(shared, config):
+        rollout = rollouts.rollout(shared.model.state_dict(), **next_rollout(shared, worker))
+        with shared.lock:
+            apply_rollout(shared, worker, rollout)
         if after_update is not None:
             after_update()
-        if done:
-            if after_episode is not None:
-                after_episode()
-            observation = env.reset(factory.episode(worker, int(shared.worker_counters[worker, WORKER_EPISODES])))
-            hidden = local.initial_hidden().to(device)
-            episode_return = 0.0
-        else:
-            hidden = hidden.detach()
+        if rollout.done and after_episode is not None:
+            after_episode()
 
 
 def _episode_stats(outcome: EpisodeJudgement, episode_return: float) -> dict[str, float]:
@@ -309,6 +367,9 @@ class _Trainer:
         self.checkpoint_path = run_dir / CHECKPOINT_NAME
         self.curves = CurveWriter(run_dir, CURVE_FIELDS, "hierarchical_steps", logger)
         self.context = mp.get_context("spawn")
+        # Worker processes share the model, a lock and a queue; Ray's and a single worker's
+        # updates are all applied in this process.
+        self.processes = config.backend == "local" and config.workers > 1
 
         torch.manual_seed(config.seed)
         model = MetaControllerNetwork(network_config)
@@ -316,8 +377,8 @@ class _Trainer:
         self.shared = _Shared(
             model=model, optimizer=optimizer, counters=torch.zeros(5, dtype=torch.int64),
             worker_counters=torch.zeros(config.workers, 2, dtype=torch.int64),
-            lock=self.context.Lock() if config.workers > 1 else _NoLock(),
-            messages=self.context.Queue() if config.workers > 1 else queue.SimpleQueue(),
+            lock=self.context.Lock() if self.processes else _NoLock(),
+            messages=self.context.Queue() if self.processes else queue.SimpleQueue(),
         )
         self.window: dict[str, list[dict[str, Any]]] = {"update": [], "episode": []}
         self.previous_wall_seconds = 0.0
@@ -407,7 +468,7 @@ class _Trainer:
         steps = int(self.shared.counters[HIERARCHICAL])
         if steps >= self.next_checkpoint:
             with self.shared.lock:
-                self.drain(wait=0.05 if self.config.workers > 1 else 0.0)
+                self.drain(wait=0.05 if self.processes else 0.0)
                 self.save()
             self.next_checkpoint = (steps // self.config.checkpoint_every + 1) * self.config.checkpoint_every
         if progress is not None:
@@ -420,7 +481,11 @@ class _Trainer:
                         desc=f"train {self.kind} {self.task}", unit="step", disable=not self.config.progress)
         threads = torch.get_num_threads()
         try:
-            if self.config.workers == 1:
+            if self.config.backend == "ray":
+                from hiprl.learning.a3c_ray import run_ray_workers
+
+                run_ray_workers(self, progress)
+            elif self.config.workers == 1:
                 torch.set_num_threads(1)  # tiny per-step batches: more threads only contend
                 _run_worker(0, self.shared, self.network_config, self.vocabulary, self.config, self.factory,
                             after_episode=lambda: self.service(progress), after_update=self.check_time_limit)

@@ -25,6 +25,7 @@ from hiprl.config import register_configs
 from hiprl.errors import HiprlError
 from hiprl.resources import CONF_DIR
 from hiprl.runner.build import build
+from hiprl.runner.launchers import check_launcher
 from hiprl.runner.validate import validate_config
 
 CONFIG_NAME = "config"
@@ -69,6 +70,7 @@ def check_command_line(argv: list[str]) -> None:
     args = get_args_parser().parse_intermixed_args(argv)
     if args.help or args.hydra_help or args.info or args.shell_completion:
         return
+    check_launcher(args.overrides)
     register_configs()
     GlobalHydra.instance().clear()
     try:
@@ -87,8 +89,13 @@ def check_command_line(argv: list[str]) -> None:
         GlobalHydra.instance().clear()
 
 
-@hydra.main(config_path=str(CONF_DIR), config_name=CONFIG_NAME, version_base="1.3")
-def _run_job(cfg: DictConfig) -> object:
+def run_job(cfg: DictConfig) -> object:
+    """One run, or one job of a sweep (`-m`; `hiprl.runner.sweep.run_sweep_job` says what a
+    sweep job adds: skip if complete, a failure recorded instead of stopping the sweep)."""
+    from hiprl.runner import sweep
+
+    if sweep.in_sweep():
+        return sweep.run_sweep_job(cfg)
     try:
         validate_config(cfg)
         run = build(cfg.mode)
@@ -96,6 +103,11 @@ def _run_job(cfg: DictConfig) -> object:
     except HiprlError as error:
         print(f"hiprl: error: {error}", file=sys.stderr)
         sys.exit(2)
+
+
+# The undecorated function under its own name: a launcher's workers (joblib, submitit) then
+# unpickle it by reference, importing this module (and so hiprl.runner.launchers).
+_run_job = hydra.main(config_path=str(CONF_DIR), config_name=CONFIG_NAME, version_base="1.3")(run_job)
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -5,12 +5,15 @@ Each episode is run by the configured controller, by the reference controller
 for SPL) and by the baseline controller (Language Only, whose accuracy is
 SSPL's b); with `eval.reference_from` the last two come from an earlier
 evaluation of the same episodes instead. Episodes are spread over
-`eval.workers` processes; each process builds its components once and keeps
-a simulator per room.
+`eval.workers` processes (or Ray actors, with `eval.backend=ray`, on a local
+Ray instance or the cluster at `eval.ray_address`); each builds its components
+once and keeps a simulator per room. Episodes are deterministic given their
+seed, so every backend and worker count gives the same results.
 
 A run is resumable: each result is appended to `episodes.partial.jsonl` as it
 arrives, under a first line naming the run's config (its SHA-256, leaving out
-`eval.workers` and `eval.progress`, which change no episode's result). A run
+`eval.workers`, `eval.progress`, `eval.backend` and `eval.ray_address`, which
+change no episode's result). A run
 started in the same output directory with the same config keeps those
 results and runs only the missing episodes; any other config starts afresh.
 """
@@ -33,11 +36,16 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
+from hiprl.config import Backend
+from hiprl.errors import HiprlError
+from hiprl.ray_support import ray_actor_cpus, ray_session
 from hiprl.runner.build import build, build_agent
 from hiprl.runner.references import episode_key, load_reference_rows
 from hiprl.tasks.metrics import EpisodeRecord, summarize
 
 SIMULATORS_KEPT = 5  # rooms whose simulator a worker keeps built (the unseen split has 5)
+#: eval's keys that change how episodes are run, not their results (left out of run_fingerprint).
+RESULT_NEUTRAL = ("workers", "progress", "backend", "ray_address")
 
 
 class EpisodeWorker:
@@ -113,9 +121,26 @@ def _run_in_worker(episode: Any) -> dict[str, Any]:
     return _worker.run(episode)
 
 
+class _EpisodeActor:
+    """A Ray actor around an EpisodeWorker (built on its first episode, so that a failure to
+    build is that episode's error, raised in the driver as it would be locally)."""
+
+    def __init__(self, cfg_yaml: str, reference_rows: dict | None) -> None:
+        self.args, self.worker = (cfg_yaml, reference_rows), None
+
+    def run(self, position: int, episode: Any) -> tuple[int, dict[str, Any]]:
+        if self.worker is None:
+            self.worker = EpisodeWorker(OmegaConf.create(self.args[0]), self.args[1])
+        return position, self.worker.run(episode)
+
+
 def iter_results(cfg: DictConfig, episodes: list[Any],
                  reference_rows: dict | None = None) -> Iterator[tuple[int, dict[str, Any]]]:
-    """(episode index, result) as episodes finish, in any order when there are several workers."""
+    """(episode index, result) as episodes finish, in any order when there are several workers.
+    `eval.backend=ray` runs them on `eval.workers` Ray actors; the results are the same."""
+    if Backend(cfg.eval.backend) is Backend.ray:
+        yield from _ray_results(cfg, episodes, reference_rows)
+        return
     if cfg.eval.workers == 1:
         worker = EpisodeWorker(cfg, reference_rows)
         for index, episode in enumerate(episodes):
@@ -130,10 +155,35 @@ def iter_results(cfg: DictConfig, episodes: list[Any],
             yield futures[future], future.result()
 
 
+def _ray_results(cfg: DictConfig, episodes: list[Any],
+                 reference_rows: dict | None) -> Iterator[tuple[int, dict[str, Any]]]:
+    """iter_results on Ray: each of `eval.workers` actors (a CPU each) builds the components
+    once and runs one episode at a time, the next as soon as it is free."""
+    if not episodes:
+        return
+    with ray_session(cfg.eval.ray_address, "eval.backend=ray") as ray:
+        from ray.util import ActorPool
+
+        count = min(cfg.eval.workers, len(episodes))
+        actor_class = ray.remote(num_cpus=ray_actor_cpus(ray, count))(_EpisodeActor)
+        cfg_yaml, rows = OmegaConf.to_yaml(cfg, resolve=True), ray.put(reference_rows)
+        actors = [actor_class.remote(cfg_yaml, rows) for _ in range(count)]
+        try:
+            pool = ActorPool(actors)
+            yield from pool.map_unordered(lambda actor, item: actor.run.remote(*item), list(enumerate(episodes)))
+        except ray.exceptions.RayTaskError as error:
+            if isinstance(error.cause, HiprlError):  # a one-line error, as the local backend gives it
+                raise error.cause from None
+            raise
+        finally:
+            for actor in actors:
+                ray.kill(actor)
+
+
 def run_fingerprint(cfg: DictConfig) -> str:
     """SHA-256 of the resolved config, without the keys that change no episode's result."""
     container = OmegaConf.to_container(cfg, resolve=True)
-    container["eval"] = {k: v for k, v in container["eval"].items() if k not in ("workers", "progress")}
+    container["eval"] = {k: v for k, v in container["eval"].items() if k not in RESULT_NEUTRAL}
     return hashlib.sha256(json.dumps(container, sort_keys=True, default=str).encode()).hexdigest()
 
 

@@ -66,8 +66,9 @@ def trailing_mean(values: np.ndarray, window: int) -> np.ndarray:
 
 def learning_curve_figure(curves: Sequence[Curve], out: str | Path, levels: Mapping[str, float] | None = None,
                           score_label: str = "success", smooth: int = 10, title: str = "",
-                          marks: Mapping[int, str] = PAPER_MARKS) -> Path:
-    """Write the two-panel figure to `out` (PNG) and return its path."""
+                          marks: Mapping[int, str] = PAPER_MARKS, extend_to_marks: bool = False) -> Path:
+    """Write the two-panel figure to `out` (PNG) and return its path. Marks beyond the
+    longest curve are left out, unless `extend_to_marks` widens the axes to show them all."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -84,7 +85,7 @@ def learning_curve_figure(curves: Sequence[Curve], out: str | Path, levels: Mapp
         score_axis.axhline(value, color=f"C{index + len(curves)}", linestyle="--", linewidth=1.2,
                            label=f"{name} ({value:.1%})")
     for step, label in marks.items():
-        if step <= last_step * 1.05:
+        if extend_to_marks or step <= last_step * 1.05:
             for axis in (score_axis, return_axis):
                 axis.axvline(step, color="grey", linestyle=":", linewidth=1.0)
             score_axis.text(step, 0.02, f"{label} ", rotation=90, va="bottom", ha="right", fontsize=8, color="grey",

@@ -18,7 +18,9 @@ from typing import Any, Literal, Union
 
 from omegaconf import DictConfig, ListConfig, OmegaConf
 
+from hiprl.config import Backend
 from hiprl.errors import ConfigError
+from hiprl.ray_support import require_ray
 from hiprl.runner.references import reference_rows_path
 
 COMPONENT_GROUPS: tuple[str, ...] = (
@@ -117,6 +119,8 @@ def validate_config(cfg: DictConfig) -> None:
         raise ConfigError(f"eval.episodes={cfg.eval.episodes}: must be at least 1")
     if cfg.eval.workers < 1:
         raise ConfigError(f"eval.workers={cfg.eval.workers}: must be at least 1")
+    if Backend(cfg.eval.backend) is Backend.ray:
+        require_ray("eval.backend=ray")  # the optional extra, before any work starts
     for group in COMPONENT_GROUPS:
         validate_component(group, cfg[group])
     validate_component("eval.reference", cfg.eval.reference)

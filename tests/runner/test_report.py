@@ -1,17 +1,34 @@
-"""The report lays runs out like the paper's Table 1."""
+"""The report lays runs out like the paper's tables and figures, every number with its n and interval."""
 
 from __future__ import annotations
 
 import json
 from pathlib import Path
 
-from hiprl.runner.report import main, method_of, table
+import numpy as np
+import pytest
+
+from hiprl.runner.report import (
+    Report,
+    bootstrap_stats,
+    find_runs,
+    main,
+    method_of,
+    paired_difference,
+    table,
+    write_report,
+)
+from hiprl.tasks.iqa import iqa_episodes, parse_question
+from hiprl.tasks.metrics import EpisodeRecord, summarize
+
+PNG = b"\x89PNG\r\n\x1a\n"
 
 
-def metrics(task: str, controller: str, navigation: str, score: float) -> dict:
+def metrics(task: str, controller: str, navigation: str, score: float, perception: str = "gt",
+            split: str = "unseen", episodes: int = 200) -> dict:
     key = "accuracy" if task == "iqa" else "success"
-    return {"task": task, "controller": controller, "perception": "gt", "navigation": navigation,
-            "split": "unseen", "episodes": 200, key: score, "episode_length": 57.0, "sspl": 0.25}
+    return {"task": task, "controller": controller, "perception": perception, "navigation": navigation,
+            "split": split, "episodes": episodes, key: score, "episode_length": 57.0, "sspl": 0.25}
 
 
 def test_method_names_say_which_ground_truth_was_used() -> None:
@@ -26,11 +43,189 @@ def test_iqa_and_vsp_of_a_method_share_a_row() -> None:
     assert "68.07%" in body[0] and "31.72%" in body[0] and "200/200" in body[0]
 
 
-def test_command_reads_a_sweep_directory(tmp_path: Path, capsys) -> None:
+# ---------------------------------------------------------------- synthetic runs with episodes
+
+QUESTIONS = [episode for episode in iqa_episodes("unseen", count=30)]
+
+
+def episode_rows(task: str, successes: list[bool], lengths: list[int] | None = None) -> list[dict]:
+    """episodes.jsonl rows of the first len(successes) unseen episodes (IQA: real IQUAD questions)."""
+    rows = []
+    for index, success in enumerate(successes):
+        row = {"scene": f"FloorPlan{index % 5 + 1}", "seed": 2_000_000 + index, "success": success,
+               "length": (lengths or [40] * len(successes))[index], "shortest_path_length": 30 + index % 7,
+               "reference_success": index % 10 != 0, "baseline_success": index % 2 == 0}
+        if task == "iqa":
+            row.update(scene=QUESTIONS[index].scene, seed=QUESTIONS[index].seed, question=QUESTIONS[index].question)
+        else:
+            row.update(task="Put a mug in the sink.", baseline_success=False)
+        rows.append(row)
+    return rows
+
+
+def write_run(directory: Path, task: str, controller: str, perception: str, navigation: str,
+              successes: list[bool], split: str = "unseen", lengths: list[int] | None = None) -> Path:
+    directory.mkdir(parents=True)
+    rows = episode_rows(task, successes, lengths)
+    records = [EpisodeRecord(r["scene"], r["seed"], r.get("question", r.get("task")), None, None, r["success"],
+                             r["length"], r["shortest_path_length"]) for r in rows]
+    b = sum(r["baseline_success"] for r in rows) / len(rows)
+    summary = summarize(records, task, baseline_accuracy=b)
+    (directory / "metrics.json").write_text(json.dumps({
+        **summary, "controller": controller, "perception": perception, "navigation": navigation, "split": split}))
+    (directory / "episodes.jsonl").write_text("".join(json.dumps(row) + "\n" for row in rows))
+    return directory
+
+
+def test_bootstrap_reproduces_the_metrics_and_brackets_them() -> None:
+    rows = episode_rows("iqa", [i % 3 != 0 for i in range(30)], [20 + 3 * i for i in range(30)])
+    records = [EpisodeRecord(r["scene"], r["seed"], r["question"], None, None, r["success"], r["length"],
+                             r["shortest_path_length"]) for r in rows]
+    b = sum(r["baseline_success"] for r in rows) / len(rows)
+    expected = summarize(records, "iqa", baseline_accuracy=b)
+    column = lambda key: np.array([float(r[key]) for r in rows])
+    stats = bootstrap_stats(column("success"), column("length"), column("shortest_path_length"),
+                            column("baseline_success"), "iqa", resamples=500, seed=3)
+    assert stats.n == 30
+    for estimate, key in ((stats.score, "accuracy"), (stats.length, "episode_length"), (stats.spl, "spl"),
+                          (stats.sspl, "sspl")):
+        assert estimate.value == pytest.approx(expected[key])
+        assert estimate.low <= estimate.value <= estimate.high and estimate.low < estimate.high
+    again = bootstrap_stats(column("success"), column("length"), column("shortest_path_length"),
+                            column("baseline_success"), "iqa", resamples=500, seed=3)
+    assert again == stats  # seeded: the same report twice
+
+
+def test_paired_difference_counts_episodes_won_and_lost(tmp_path: Path) -> None:
+    a = write_run(tmp_path / "a", "vsp", "hiprl", "gt", "mapped", [True, True, False, True])
+    b = write_run(tmp_path / "b", "vsp", "planner_only", "gt", "mapped", [False, True, True, False])
+    first, second = find_runs([a, b])
+    diff = paired_difference(first, second, resamples=200)
+    assert diff["n"] == 4 and (diff["wins"], diff["losses"]) == (2, 1)
+    assert diff["score"].value == pytest.approx(0.25)
+
+
+def sweep(tmp_path: Path) -> Path:
+    root = tmp_path / "sweep"
+    successes = [i % 4 != 0 for i in range(12)]
+    write_run(root / "iqa" / "unseen_planner_only_gt_det", "iqa", "planner_only", "gt", "mapped", successes)
+    write_run(root / "iqa" / "unseen_hiprl_gt_det", "iqa", "hiprl", "gt", "mapped", [True] * 12, lengths=[90] * 12)
+    write_run(root / "vsp" / "unseen_reference", "vsp", "oracle", "gt", "gt", [True] * 11 + [False])
+    write_run(root / "iqa" / "seen_hiprl_gt_det", "iqa", "hiprl", "gt", "mapped", [True] * 12, split="seen")
+    failed = root / "vsp" / "unseen_learning_only"
+    failed.mkdir(parents=True)
+    (failed / "failed.json").write_text(json.dumps({
+        "job": "vsp/unseen_learning_only", "error": "no checkpoint at learning_only_vsp.pt", "task": "vsp",
+        "controller": "learning_only", "perception": "learned", "navigation": "mapped", "split": "unseen",
+        "episodes": 12}))
+    return root
+
+
+def table_row(text: str, name: str) -> list[str]:
+    line = next(line for line in text.splitlines() if line.startswith(f"| {name} |"))
+    return [cell.strip() for cell in line.strip("|").split("|")]
+
+
+def test_report_lays_out_table1_with_intervals_paper_numbers_and_marked_gaps(tmp_path: Path, capsys) -> None:
+    root = sweep(tmp_path)
+    main([str(root), "--out", str(tmp_path / "out"), "--resamples", "200"])
+    assert "report: " in capsys.readouterr().out
+    text = (tmp_path / "out" / "report.md").read_text()
+    row = table_row(text, "Planner Only with GT Detections")
+    # IQA: n, accuracy [CI], paper, length [CI], paper, SSPL [CI], paper; then VSP the same
+    assert row[1] == "12" and row[2].startswith("75.0% [") and row[3] == "74.53%"
+    assert row[4].startswith("40.0 [") and row[5] == "169.8"
+    assert row[8] == "no run" and row[9] == "—" and row[10] == "43.44%"  # no VSP run: marked, not invented
+    hiprl_nav = table_row(text, "HIP-RL with GT Detections and Nav")
+    assert hiprl_nav[1] == "no run" and hiprl_nav[3] == "83.30%"
+    oracle = table_row(text, "Planner With Global Information (shortest-path estimate)")
+    assert oracle[8] == "12" and oracle[9].startswith("91.7% [")  # VSP: its own run
+    assert oracle[1].startswith("12†")  # IQA: read from a run's reference columns, and marked
+    assert "HIP-RL − Planner Only" in text  # the paired comparison
+    assert "failed" in table_row(text, "Learning Only (learned detections)")[4]
+    assert "no checkpoint at learning_only_vsp.pt" in text
+    for figure in ("bar_chart.png", "iqa_question_types.png"):
+        assert (tmp_path / "out" / "figures" / figure).read_bytes()[:8] == PNG
+
+
+def test_table2_sets_seen_beside_unseen(tmp_path: Path) -> None:
+    text = write_report([sweep(tmp_path)], tmp_path / "out", resamples=100).read_text()
+    table2 = text[text.index("## Table 2"):text.index("## Which differences")]
+    row = table_row(table2, "HIP-RL + GT Det")
+    assert row[1] == "12" and row[2].startswith("100.0%") and row[3] == "81.25%"  # unseen
+    assert row[8] == "12" and row[10] == "87.04%"  # seen, beside it
+    assert table_row(table2, "HIP-RL")[1] == "no run"
+
+
+def test_iqa_accuracy_by_question_type(tmp_path: Path) -> None:
+    text = write_report([sweep(tmp_path)], tmp_path / "out", resamples=100).read_text()
+    section = text[text.index("## IQA accuracy by question type"):]
+    row = table_row(section, "Planner Only (GT Detections)")
+    kinds = [parse_question(q.question).type for q in QUESTIONS[:12]]
+    solved = [i % 4 != 0 for i in range(12)]
+    existence = [s for s, k in zip(solved, kinds, strict=True) if k == "existence"]
+    assert row[3].startswith(f"{100 * sum(existence) / len(existence):.1f}%")
+    assert row[3].endswith(f"(n={len(existence)})")
+
+
+def test_a_later_run_of_the_same_cell_is_shown_and_the_earlier_listed(tmp_path: Path) -> None:
+    first = write_run(tmp_path / "a" / "po", "vsp", "planner_only", "gt", "gt", [True] * 4)
+    second = write_run(tmp_path / "b" / "po", "vsp", "planner_only", "gt", "gt", [False] * 4)
+    text = write_report([first.parent, second.parent], tmp_path / "out", resamples=50).read_text()
+    assert table_row(text, "Planner Only with GT Detections and Nav")[9].startswith("0.0%")
+    assert f"| `{first}` |" in text and "not shown (a later run fills its cell)" in text
+
+
+def test_a_partial_run_says_how_far_it_got(tmp_path: Path) -> None:
+    run = tmp_path / "runs" / "hiprl"
+    (run / ".hydra").mkdir(parents=True)
+    (run / ".hydra" / "hydra.yaml").write_text(
+        "hydra:\n  runtime:\n    choices:\n      task: iqa\n      controller: hiprl\n      perception: learned\n"
+        "      navigation: mapped\n")
+    (run / ".hydra" / "config.yaml").write_text("split: unseen\neval:\n  episodes: 200\n")
+    (run / "episodes.partial.jsonl").write_text('{"config_sha256": "x"}\n{"index": 0}\n{"index": 1}\n')
+    text = write_report([tmp_path / "runs"], tmp_path / "out", resamples=10).read_text()
+    assert table_row(text, "HIP-RL")[1].startswith("partial: 2 of 200")
+
+
+def test_learning_speed_figure_from_training_curves(tmp_path: Path) -> None:
+    root = sweep(tmp_path)
+    curves = tmp_path / "curves"
+    curves.mkdir()
+    lines = ["hierarchical_steps,environment_steps,episodes,success,return"]
+    lines += [f"{100 * (i + 1)},{1000 * (i + 1)},{20 * (i + 1)},{i / 40},{i / 20 - 1}" for i in range(40)]
+    (curves / "iqa_scratch.csv").write_text("\n".join(lines) + "\n")
+    text = write_report([root, curves], tmp_path / "out", resamples=50).read_text()
+    section = text[text.index("## Learning speed"):text.index("## IQA accuracy")]
+    assert "figures/learning_speed_iqa.png" in section and "HIP-RL: iqa_scratch" in section
+    assert "no Learning Only curve found" in section
+    assert "VSP: no training curve found" in section
+    assert (tmp_path / "out" / "figures" / "learning_speed_iqa.png").read_bytes()[:8] == PNG
+
+
+def test_metrics_only_runs_still_report_without_intervals(tmp_path: Path) -> None:
     for number, task in enumerate(("iqa", "vsp")):
         job = tmp_path / str(number)
         job.mkdir()
-        (job / "metrics.json").write_text(json.dumps(metrics(task, "oracle", "gt", 0.9)))
-    main([str(tmp_path), "--out", str(tmp_path / "table.md")])
-    assert "Planner With Global Information" in capsys.readouterr().out
-    assert (tmp_path / "table.md").read_text().count("\n") == 3
+        (job / "metrics.json").write_text(json.dumps(metrics(task, "planner_only", "gt", 0.9)))
+    report = Report(find_runs([tmp_path]), resamples=10)
+    text = write_report([tmp_path], tmp_path / "out", resamples=10).read_text()
+    assert table_row(text, "Planner Only with GT Detections and Nav")[2] == "90.0%"  # no interval: no episodes
+    assert "has no episodes.jsonl" in text and len(report.cells) == 2
+
+
+@pytest.mark.parametrize("case", ["empty", "mixed"])
+def test_nothing_to_report_or_runs_that_cannot_be_compared_say_so_in_one_line(tmp_path: Path, case: str,
+                                                                              capsys) -> None:
+    if case == "mixed":  # 12 episodes beside 4 of the same task and split
+        sweep(tmp_path)
+        write_run(tmp_path / "sweep" / "quick" / "po", "iqa", "planner_only", "gt", "gt", [True] * 4)
+    else:
+        (tmp_path / "sweep").mkdir()
+    with pytest.raises(SystemExit) as raised:
+        main([str(tmp_path / "sweep"), "--out", str(tmp_path / "out")])
+    assert raised.value.code == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("hiprl: error:")
+    assert ("cover different episodes" if case == "mixed" else "no runs under") in lines[0]
+    assert not (tmp_path / "out" / "report.md").exists()
