@@ -9,7 +9,7 @@ downstream (fusion, knowledge, planner) is shared.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Protocol, runtime_checkable
 
 import numpy as np
@@ -76,7 +76,11 @@ class SensorDepth:
 
 
 def depth_estimator_of(detector: Detector) -> DepthEstimator:
-    """The detector itself when it predicts depth (one network run gives both), else the sensor's."""
+    """The depth the detector was configured to lift its masks with (`depth_estimator`), else
+    the detector itself when it predicts depth (one network run gives both), else the sensor's."""
+    configured = getattr(detector, "depth_estimator", None)
+    if configured is not None:
+        return configured
     return detector if isinstance(detector, DepthEstimator) else SensorDepth()
 
 
@@ -113,19 +117,25 @@ class GroundTruthDetector:
 
     Instances covering fewer than `min_pixels` pixels are ignored (a sliver at
     the image edge says little about the box). The held object is not a
-    detection: it travels with the agent.
+    detection: it travels with the agent. With a `depth_estimator` (the learned
+    network's, `perception=learned_depth`) masks are lifted with its depth instead
+    of the sensor's, and the Navigator maps with it too: GT masks, learned depth.
     """
 
     min_pixels: int = 4
-    modalities: tuple[str, ...] = ("segmentation", "depth")
+    depth_estimator: DepthEstimator | None = None
+    modalities: tuple[str, ...] = field(init=False)  # what `detect` needs: segmentation and the depth's
 
     def __post_init__(self):
         if self.min_pixels < 1:
             raise ValueError(f"min_pixels must be at least 1, got {self.min_pixels}")
-        self.modalities = tuple(self.modalities)
+        depth = ("depth",) if self.depth_estimator is None else tuple(self.depth_estimator.depth_modalities)
+        self.modalities = tuple(dict.fromkeys(("segmentation", *depth)))
 
     def detect(self, observation: Observation, intrinsics: Intrinsics) -> list[Detection]:
-        if observation.segmentation is None or observation.depth is None:
+        depth = (observation.depth if self.depth_estimator is None
+                 else self.depth_estimator.depth(observation, intrinsics))
+        if observation.segmentation is None or depth is None:
             raise ValueError("the GT detector needs an observation with segmentation and depth")
         labels = observation.segmentation.ravel()
         counts = np.bincount(labels, minlength=len(observation.instance_ids))
@@ -139,7 +149,7 @@ class GroundTruthDetector:
             object_class = iquad_class_of_instance(instance_id)
             if object_class is None:
                 continue
-            lifted = box_of_pixels(order[starts[index]:starts[index + 1]], observation.depth, observation.pose,
+            lifted = box_of_pixels(order[starts[index]:starts[index + 1]], depth, observation.pose,
                                    intrinsics, self.min_pixels)
             if lifted is not None:
                 box, pixels, point = lifted

@@ -26,7 +26,7 @@ import torch
 from hiprl.artifacts import CheckpointError, read_checkpoint
 from hiprl.errors import ConfigError
 from hiprl.ontology import IQUAD_CLASSES
-from hiprl.perception.detector import Detection, box_of_pixels
+from hiprl.perception.detector import DepthEstimator, Detection, box_of_pixels
 from hiprl.perception.geometry import Intrinsics
 from hiprl.perception.networks import (
     Instance,
@@ -83,15 +83,16 @@ class LearnedDetector:
     for that size. Instances below `min_score` (centre confidence times class
     probability) or `min_pixels` pixels are dropped; `centre_threshold`,
     `centre_kernel` and `max_centres` choose the instance centres
-    (`extract_instances`).
+    (`extract_instances`). With a `depth_estimator` (the depth camera's,
+    `perception=learned_masks`) masks are lifted with its depth instead of the
+    network's, and the Navigator maps with it too: learned masks, GT depth.
     """
 
-    modalities: tuple[str, ...] = ("rgb",)
     depth_modalities: tuple[str, ...] = ("rgb",)
 
     def __init__(self, checkpoint: str | None = None, image_size: Sequence[int] | None = None, min_pixels: int = 4,
                  min_score: float = 0.2, centre_threshold: float = 0.1, centre_kernel: int = 3,
-                 max_centres: int = 32):
+                 max_centres: int = 32, depth_estimator: DepthEstimator | None = None):
         if min_pixels < 1:
             raise ValueError(f"min_pixels must be at least 1, got {min_pixels}")
         if not 0.0 <= min_score <= 1.0:
@@ -106,6 +107,9 @@ class LearnedDetector:
         self.image_size: tuple[int, int] = tuple(contents["image_size"])
         self.min_pixels, self.min_score = min_pixels, min_score
         self.centre_threshold, self.centre_kernel, self.max_centres = centre_threshold, centre_kernel, max_centres
+        self.depth_estimator = depth_estimator
+        extra = () if depth_estimator is None else tuple(depth_estimator.depth_modalities)
+        self.modalities: tuple[str, ...] = tuple(dict.fromkeys(("rgb", *extra)))
         # The last observation seen and its prediction: the Observer asks for detections and
         # the Navigator for depth of the same view, and the network runs once for both.
         self._last: tuple[Observation, np.ndarray, list[Instance], np.ndarray] | None = None
@@ -138,6 +142,10 @@ class LearnedDetector:
 
     def detect(self, observation: Observation, intrinsics: Intrinsics) -> list[Detection]:
         instances, depth = self._predicted(observation, intrinsics)
+        if self.depth_estimator is not None:
+            depth = self.depth_estimator.depth(observation, intrinsics)
+            if depth is None:
+                raise ValueError("the learned detector's depth_estimator gave no depth for this observation")
         detections = []
         for instance in instances:
             if instance.score < self.min_score:

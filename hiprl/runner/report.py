@@ -118,13 +118,18 @@ def table(runs: list[dict]) -> str:
 # ---------------------------------------------------------------- runs
 
 def level_of(perception: str | None, navigation: str | None) -> str:
-    """Table 1's level of ground truth of a (perception, navigation) pair."""
+    """Table 1's level of ground truth of a (perception, navigation) pair; the halves of
+    learned perception (learned_masks, learned_depth) are levels of their own."""
     if perception == "gt":
         return "gt_det_nav" if navigation == "gt" else "gt_det"
-    return "learned_gt_nav" if navigation == "gt" else "learned"
+    level = perception if perception in ("learned_masks", "learned_depth") else "learned"
+    return f"{level}_gt_nav" if navigation == "gt" else level
 
 
-LEVEL_LABELS = {**LEVEL_NAMES, "learned_gt_nav": "learned detections, GT Nav"}
+LEVEL_LABELS = {**LEVEL_NAMES, "learned_gt_nav": "learned detections, GT Nav",
+                "learned_masks": "learned masks, GT depth", "learned_depth": "GT masks, learned depth",
+                "learned_masks_gt_nav": "learned masks, GT depth and Nav",
+                "learned_depth_gt_nav": "GT masks, learned depth, GT Nav"}
 
 
 @dataclass

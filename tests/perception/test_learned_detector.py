@@ -208,3 +208,93 @@ def test_the_shipped_weights_load_for_the_default_simulator_and_see_a_kitchen():
     assert detections and all(d.point is not None for d in detections)
     valid = np.isfinite(observation.depth) & (observation.depth > 0)
     assert np.median(np.abs(depth[valid] - observation.depth[valid]) / observation.depth[valid]) < 0.3
+
+
+def depth_of(box) -> float:
+    """How far ahead the box's middle is: the camera stands at z=0 looking along +z (POSE),
+    so scaling every depth scales this too."""
+    return (box.min[2] + box.max[2]) / 2
+
+
+class ScaledDepth:
+    """A depth estimator that sees everything `factor` times as far as the sensor does."""
+
+    depth_modalities = ("depth",)
+
+    def __init__(self, factor: float):
+        self.factor = factor
+
+    def depth(self, observation, intrinsics):
+        return observation.depth * self.factor
+
+
+def test_learned_masks_with_sensor_depth_lift_with_the_sensor(weights):
+    """perception=learned_masks: the network's masks, lifted with the depth camera's depth,
+    which also maps free space; the simulator is asked for depth as well as RGB."""
+    from hiprl.perception import SensorDepth, depth_estimator_of
+
+    scene = {"CounterTop|+00.00|+00.90|+02.00": ((-1.0, 0.0, 1.7), (1.0, 0.9, 2.3)),
+             "Mug|1": ((0.1, 0.9, 1.85), (0.4, 1.2, 2.1))}
+    observation = render(scene, POSE, size=32)
+    observation.rgb = np.zeros((32, 32, 3), dtype=np.uint8)
+    own = LearnedDetector(checkpoint=str(weights), min_score=0.0)
+    own.network = PerfectNetwork(observation)
+    far = LearnedDetector(checkpoint=str(weights), min_score=0.0, depth_estimator=ScaledDepth(2.0))
+    far.network = PerfectNetwork(observation)
+    near, distant = (sorted(d.detect(observation, intrinsics(32)), key=lambda d: d.object_class) for d in (own, far))
+    assert [d.object_class for d in distant] == [d.object_class for d in near] == ["Mug", "TableTop"]
+    for mine, base in zip(distant, near, strict=True):  # the same pixels, twice as far from the camera
+        assert mine.pixels == base.pixels and mine.point == base.point
+        assert depth_of(mine.box) == pytest.approx(2 * depth_of(base.box), rel=1e-4)
+    sensor = LearnedDetector(checkpoint=str(weights), depth_estimator=SensorDepth())
+    assert sensor.modalities == ("rgb", "depth")
+    assert isinstance(depth_estimator_of(sensor), SensorDepth) and depth_estimator_of(own) is own
+
+
+def test_gt_masks_with_learned_depth_keep_the_ids_and_lift_with_the_network(weights):
+    """perception=learned_depth: the simulator's masks and ids, lifted with the network's
+    depth (here a perfect one, so the boxes are GT's), which also maps free space."""
+    from hiprl.perception import depth_estimator_of
+
+    scene = {"CounterTop|+00.00|+00.90|+02.00": ((-1.0, 0.0, 1.7), (1.0, 0.9, 2.3)),
+             "Mug|1": ((0.1, 0.9, 1.85), (0.4, 1.2, 2.1))}
+    observation = render(scene, POSE, size=32)
+    observation.rgb = np.zeros((32, 32, 3), dtype=np.uint8)
+    network = LearnedDetector(checkpoint=str(weights))
+    network.network = PerfectNetwork(observation)
+    detector = GroundTruthDetector(depth_estimator=network)
+    assert detector.modalities == ("segmentation", "rgb")
+    assert depth_estimator_of(detector) is network
+    truth = {d.instance_id: d for d in GroundTruthDetector().detect(observation, intrinsics(32))}
+    mine = {d.instance_id: d for d in detector.detect(observation, intrinsics(32))}
+    assert set(mine) == set(truth) == {"CounterTop|+00.00|+00.90|+02.00", "Mug|1"}
+    for instance_id, detection in mine.items():
+        np.testing.assert_allclose(detection.box.min, truth[instance_id].box.min, atol=1e-5)
+    far = GroundTruthDetector(depth_estimator=ScaledDepth(2.0)).detect(observation, intrinsics(32))
+    assert {d.instance_id: depth_of(d.box) for d in far} == pytest.approx(
+        {i: 2 * depth_of(d.box) for i, d in truth.items()}, rel=1e-4)
+
+
+@pytest.mark.parametrize("choice", ["learned_masks", "learned_depth"])
+def test_the_two_halves_of_learned_perception_are_config_choices(choice):
+    from hiprl.perception import SensorDepth, depth_estimator_of
+    from hiprl.runner.app import check_command_line
+
+    check_command_line([f"perception={choice}", "task=iqa"])  # composes and validates
+    from hydra import compose, initialize_config_dir
+    from hydra.core.global_hydra import GlobalHydra
+
+    from hiprl.config import register_configs
+    from hiprl.resources import CONF_DIR
+
+    register_configs()
+    GlobalHydra.instance().clear()
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose(config_name="config", overrides=[f"perception={choice}"])
+    GlobalHydra.instance().clear()
+    detector = build(cfg.perception)
+    if choice == "learned_masks":
+        assert isinstance(detector, LearnedDetector) and isinstance(depth_estimator_of(detector), SensorDepth)
+    else:
+        assert isinstance(detector, GroundTruthDetector)
+        assert isinstance(depth_estimator_of(detector), LearnedDetector)
