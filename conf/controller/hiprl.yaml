@@ -11,4 +11,5 @@ planner_timeout: 10.0
 merge_iou: 0.3
 merge_overlap: 0.5       # without ids (learned perception), also merge when half the smaller box overlaps
 replan_every_step: false
+search_unseen: true      # VSP: while no object of the class is seen, the Planner looks in closed receptacles that can hold one
 greedy: false                 # false: sample the policy, seeded by the episode (reproducible)

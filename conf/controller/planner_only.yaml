@@ -6,3 +6,4 @@ planner_timeout: 10.0    # seconds for one planner call; a timeout is a status, 
 merge_iou: 0.3           # 3D IoU above which a detection merges with a known one
 merge_overlap: 0.5       # without ids (learned perception), also merge when half the smaller box overlaps
 replan_every_step: false
+search_unseen: true      # VSP: while no object of the class is seen, plan to look in closed receptacles that can hold one

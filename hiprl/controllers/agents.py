@@ -69,7 +69,7 @@ class EpisodeControllers:
     def __init__(self, sim: Any, episode: Any, detector: Detector, navigation: NavigationConfig,
                  planner: Planner, domain_text: str, max_steps: int, planner_timeout: float,
                  merge_iou: float, replan_every_step: bool, receptacles_known: bool, prune_problem: bool = True,
-                 merge_overlap: float | None = None):
+                 merge_overlap: float | None = None, search_unseen: bool = True):
         planner.reset()  # nothing an earlier episode planned may change this one's plans
         self.actor = Actor(sim, max_steps)
         self.actor.reset(episode.seed)
@@ -93,7 +93,8 @@ class EpisodeControllers:
         self.observer = Observer(self.actor, detector, fusion, self.navigator)
         self.planner = PlannerController(view, self.knowledge.claim_interaction(), self.actor, self.navigator,
                                          self.observer, planner, domain_text, timeout=planner_timeout,
-                                         replan_every_step=replan_every_step, prune=prune_problem)
+                                         replan_every_step=replan_every_step, prune=prune_problem,
+                                         search_unseen=search_unseen)
         self.trace: list[dict[str, Any]] = []
 
     def plan(self) -> PlannerResult:
@@ -119,6 +120,7 @@ class _PlanningAgent:
     merge_overlap: float | None = 0.5  # without ids, also merge when this share of the smaller box overlaps
     replan_every_step: bool = False
     prune_problem: bool = True  # give the planner only what the goal can depend on
+    search_unseen: bool = True  # VSP: plan to look in closed receptacles while the object is unseen
 
     def __post_init__(self):
         if self.max_steps < 1:
@@ -135,7 +137,7 @@ class _PlanningAgent:
     def _episode(self, sim, episode, detector, navigation, receptacles_known) -> EpisodeControllers:
         return EpisodeControllers(sim, episode, detector, navigation, self.planner, self._domain_text, self.max_steps,
                         self.planner_timeout, self.merge_iou, self.replan_every_step, receptacles_known,
-                        self.prune_problem, self.merge_overlap)
+                        self.prune_problem, self.merge_overlap, self.search_unseen)
 
 
 @dataclass
@@ -169,6 +171,10 @@ class PlannerOnlyAgent(_PlanningAgent):
 @dataclass
 class OracleAgent(_PlanningAgent):
     """Planner With Global Information: GT detections and navigation, all receptacles known."""
+
+    # Its search for a hidden VSP object is a whole tour (an existence goal), planned at once:
+    # the shortest-path estimate l_i, which the greedy one-receptacle-at-a-time search is not.
+    search_unseen: bool = False
 
     def run_episode(self, sim: Any, task: Any, episode: Any) -> EpisodeOutcome:
         started = time.perf_counter()

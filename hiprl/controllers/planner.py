@@ -67,6 +67,9 @@ RELEVANT_RECEPTACLES: dict[str, Callable[[str, Goal], bool]] = {
     "iqa_contains": lambda rclass, goal: rclass == goal.receptacle_class,
     "vsp": lambda rclass, goal: rclass == goal.receptacle_class,
 }
+#: Ids of the objects `search_unseen` assumes; a plan never gets to pick one up, since
+#: opening its receptacle checks it, which changes the facts and so replans.
+UNSEEN_PREFIX = "unseen-in|"
 _FAILED = {PlanStatus.TIMEOUT: "planner_failed", PlanStatus.ERROR: "planner_failed"}
 
 
@@ -124,7 +127,8 @@ class PlannerController:
 
     def __init__(self, view: KnowledgeView, writer: InteractionWriter, actor: Actor, navigator: Navigator,
                  observer: Observer, planner: Planner, domain_text: str, timeout: float = 10.0,
-                 replan_every_step: bool = False, max_plans: int = 400, prune: bool = True):
+                 replan_every_step: bool = False, max_plans: int = 400, prune: bool = True,
+                 search_unseen: bool = True):
         self.view = view
         self.writer = writer
         self.actor = actor
@@ -136,6 +140,10 @@ class PlannerController:
         self.replan_every_step = replan_every_step
         self.max_plans = max_plans
         self.prune = prune
+        # VSP with no object of the task's class known: assume one in each closed, unchecked
+        # receptacle that can hold it, so that the plan opens the nearest and looks (the paper's
+        # planner looks wherever "it has observed a location where the object can be").
+        self.search_unseen = search_unseen
         self.plans = 0
         self._failure = ""
 
@@ -151,15 +159,32 @@ class PlannerController:
         wanted = [o for o in self.view.objects() if o.object_class == goal.object_class]
         containers = {o.container for o in wanted}
         capable = RELEVANT_RECEPTACLES[goal.template]
-        return ((lambda r: r.status.opened or r.record_id in containers or capable(r.receptacle_class, goal)),
+        searched = self._search_places()
+        return ((lambda r: r.status.opened or r.record_id in containers or r.record_id in searched
+                 or capable(r.receptacle_class, goal)),
                 (lambda o: o.held or o.object_class == goal.object_class))
+
+    def _search_places(self) -> frozenset[str]:
+        """The receptacles an unseen object of a VSP task's class is assumed to be in (see
+        `search_unseen`): none once one of the class is known or held."""
+        goal = self.view.goal
+        if not self.search_unseen or goal.template != "vsp":
+            return frozenset()
+        usable = [o for o in self.view.objects()
+                  if o.object_class == goal.object_class and o.record_id not in self.view.abandoned_objects]
+        if usable:
+            return frozenset()
+        return frozenset(k.record_id for k in self.view.receptacles()
+                         if k.record.openable and not k.status.opened and not k.status.checked
+                         and not k.status.unreachable and can_contain(k.receptacle_class, goal.object_class))
 
     def _facts(self) -> frozenset:
         """The detected facts a plan rests on: relevant receptacles, and relevant objects
         with their containers. The plan is kept while these stay as they were."""
         relevant_receptacle, relevant_object = self._relevant()
         return frozenset([k.record_id for k in self.view.receptacles() if relevant_receptacle(k)]
-                         + [(k.record_id, k.container) for k in self.view.objects() if relevant_object(k)])
+                         + [(k.record_id, k.container) for k in self.view.objects() if relevant_object(k)]
+                         + [("search", r) for r in self._search_places()])
 
     def planning_state(self) -> tuple[PlanningState, dict[str, AgentPose], dict[str, list[str]]]:
         here = self.actor.pose
@@ -199,6 +224,8 @@ class PlannerController:
             if known.held or known.container in included:
                 objects.append(ObjectState(id=known.record_id, object_class=known.object_class,
                                            receptacle=None if known.held else known.container))
+        objects += [ObjectState(id=f"{UNSEEN_PREFIX}{r}", object_class=self.view.goal.object_class, receptacle=r)
+                    for r in sorted(self._search_places() & included)]
         held = self.view.held
         state = PlanningState(agent_location=names[_pose_key(here)], locations=tuple(names.values()),
                               distances=distances, receptacles=tuple(receptacles), objects=tuple(objects),

@@ -59,6 +59,7 @@ class _KitchenEpisodeAgent:
     merge_iou: float = 0.3
     merge_overlap: float | None = 0.5
     replan_every_step: bool = False
+    search_unseen: bool = True  # VSP: the Planner looks in closed receptacles while the object is unseen
 
     def __post_init__(self) -> None:
         if isinstance(self.planner, str):
@@ -68,7 +69,7 @@ class _KitchenEpisodeAgent:
         return EpisodeConfig(max_steps=self.max_steps, image_size=self.image_size, rewards=RewardConfig(),
                              merge_iou=self.merge_iou, merge_overlap=self.merge_overlap,
                              planner_timeout=self.planner_timeout,
-                             replan_every_step=self.replan_every_step)
+                             replan_every_step=self.replan_every_step, search_unseen=self.search_unseen)
 
 
 @dataclass

@@ -57,6 +57,7 @@ class EpisodeConfig:
     merge_overlap: float | None = 0.5  # without ids, also merge when this share of the smaller box overlaps
     planner_timeout: float = 10.0
     replan_every_step: bool = False
+    search_unseen: bool = True  # VSP: the Planner looks in closed receptacles while the object is unseen
 
     def __post_init__(self) -> None:
         for name in ("max_steps", "image_size"):
@@ -89,7 +90,8 @@ class KitchenEpisodeEnv:
                             planner=self.planner, domain_text=self.domain_text, max_steps=c.max_steps,
                             planner_timeout=c.planner_timeout, merge_iou=c.merge_iou,
                             merge_overlap=c.merge_overlap,
-                            replan_every_step=c.replan_every_step, receptacles_known=False)
+                            replan_every_step=c.replan_every_step, receptacles_known=False,
+                            search_unseen=c.search_unseen)
         self.run.observer.look()  # the detector sees the first view, as Planner Only's does
 
     @property

@@ -59,12 +59,15 @@ def test_the_mug_hidden_in_a_closed_cabinet_is_found(mug_in_cabinet):
 
 
 def test_planner_only_gives_up_on_what_it_has_not_seen_and_the_oracle_does_not():
-    # The paper's myopia: a plan can only use what is known, and Planner Only knows only what it saw.
+    # The myopia of a planner that plans only with what it knows, when it does not search
+    # (search_unseen=False): Planner Only knows only what it saw.
     fridge = receptacle("Fridge")
     sim = kitchen(Apple_1=fridge.object_id)  # out of sight until the fridge is opened
     task = VSPEpisode(SCENE, 0, "Put an apple in the sink.", "Apple", "Sink")
-    planner_only = AGENTS["planner_only_gt"].run_episode(sim, None, task)
+    blind = PlannerOnlyAgent(planner=FAST, navigation=NavigationConfig(mode="gt"), search_unseen=False)
+    planner_only = blind.run_episode(sim, None, task)
     assert planner_only.status == "impossible"
+    assert not any("openobject" in a for entry in planner_only.trace for a in entry["actions"])
     # It turned through the scan's stops looking for a plan: 12 turns, at the start's horizon
     # first, then at the scan's other horizons.
     horizons = [START.horizon] + [h for h in (30, 0, -30) if h != START.horizon]
@@ -75,6 +78,18 @@ def test_planner_only_gives_up_on_what_it_has_not_seen_and_the_oracle_does_not()
     # The oracle's length l_i is no bound on Planner Only's, though: facing the right cabinet, Planner
     # Only opens it at once while the oracle plans a search of everything it knows. As in the
     # paper, whose shortest-path estimate (88.7) exceeds Planner Only's length with GT navigation (57.0).
+
+
+def test_planner_only_searching_opens_a_seen_place_where_the_object_can_be():
+    # The paper's planner looks wherever it "has observed a location where the object can be":
+    # with search_unseen (the default), the fridge seen during the scan is opened.
+    fridge = receptacle("Fridge")
+    sim = kitchen(Apple_1=fridge.object_id)
+    task = VSPEpisode(SCENE, 0, "Put an apple in the sink.", "Apple", "Sink")
+    outcome = AGENTS["planner_only_gt"].run_episode(sim, None, task)
+    opened = [a for entry in outcome.trace for a in entry["actions"] if a.startswith("(openobject")]
+    fridge_record = [r.record_id for r in outcome.knowledge.receptacles() if r.record.instance_id == fridge.object_id]
+    assert opened and fridge_record and opened[0].endswith(f" {fridge_record[0]})"), outcome.trace
 
 
 def test_no_is_answered_after_every_capable_receptacle_was_checked():

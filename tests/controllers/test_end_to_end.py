@@ -109,6 +109,22 @@ def test_planner_only_answers_with_both_navigators(sim, navigation):
     assert found <= {o.object_id for o in sim.metadata().objects if o.object_type == "Potato"} | {None}
 
 
+def test_planner_only_with_search_unseen_looks_in_closed_receptacles_for_a_vsp_object(sim):
+    """The only mug is in a closed cabinet: without searching, Planner Only finds the task
+    impossible from what it sees; with `search_unseen` (the default) it opens receptacles that
+    can hold a mug until it sees one, then does the task and closes everything."""
+    task = VSPEpisode(SCENE, MUG.seed, "Put a mug on a table top.", "Mug", "TableTop")
+    blind = PlannerOnlyAgent(planner=FAST, navigation=NavigationConfig(mode="gt"), search_unseen=False)
+    outcome = blind.run_episode(sim, None, task)
+    assert outcome.status == "impossible" and not vsp_success(task, sim.metadata())
+    searching = PlannerOnlyAgent(planner=FAST, navigation=NavigationConfig(mode="gt"))
+    outcome = searching.run_episode(sim, None, task)
+    assert outcome.status == "goal_reached", outcome.trace
+    assert vsp_success(task, sim.metadata())
+    opened = [a for t in outcome.trace for a in t["actions"] if a.startswith("(openobject")]
+    assert opened, outcome.trace
+
+
 def test_an_episode_survives_a_planner_timeout(sim):
     outcome = OracleAgent(planner=FAST, planner_timeout=1e-3).run_episode(sim, None, MUG)
     assert outcome.status == "planner_failed"
