@@ -2,8 +2,8 @@
 
 - **Skip if complete.** A job that finishes writes `done.json` into its output
   directory, with the fingerprint of its config (`run_fingerprint`: the
-  resolved config less `eval.workers` and `eval.progress`). Run again into the
-  same directory with the same config, the job is skipped with a line saying
+  resolved config less the eval keys that change no result, `RESULT_NEUTRAL`).
+  Run again into the same directory with the same config, the job is skipped with a line saying
   so; an evaluation also needs its metrics.json there. (A sweep directory
   without a timestamp, such as the paper experiment's, makes reruns land in the
   same directories; an interrupted evaluation resumes from its
