@@ -3,8 +3,8 @@
 # schema and the components' signatures before any work starts.
 defaults:
   - hiprl_schema
+  - simulator: kitchen  # before task: a task may bring its own (task=eqa: simulator=house)
   - task: vsp
-  - simulator: kitchen
   - perception: gt
   - navigation: mapped
   - planner: fast_downward

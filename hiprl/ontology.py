@@ -16,9 +16,19 @@ Which small objects each IQUAD receptacle class can hold follows AI2-THOR's
 receptacle rules restricted to IQUAD's 13 small classes. A StoveBurner holds
 only pots, pans and kettles in AI2-THOR, none of the 13, so nothing is ever
 spawned on one and no goal needs to check one.
+
+EQA's houses (hiprl.sim.house_layout) are labelled in EQA V1's furniture classes
+(lower case, as EQA spells them) plus `doorway`. A `Vocabulary` bundles what the
+detector names, the knowledge state records and the planner types for one kind of
+scene: `IQUAD` for the kitchens, `EQA` for the houses. In EQA's every class is a
+place the planner can go to and look at (a non-openable receptacle holding
+nothing): the planner's domain stays the paper's.
 """
 
 from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
 
 SMALL_OBJECT_CLASSES: tuple[str, ...] = (
     "Spoon", "Potato", "Fork", "Plate", "Egg", "Tomato", "Bowl",
@@ -88,6 +98,50 @@ PLURAL: dict[str, str] = {
 }
 
 
+#: EQA V1's furniture classes in the generated houses (hiprl.sim.house_layout sizes, colours
+#: and places each of them).
+EQA_OBJECT_CLASSES: tuple[str, ...] = (
+    "sofa", "ottoman", "bed", "piano", "television", "tv_stand", "refrigerator", "dishwasher",
+    "range_oven", "table", "chair", "sink", "toilet", "bathtub", "shower", "dresser", "desk",
+    "bookshelf", "wardrobe_cabinet", "washer", "fireplace", "gym_equipment", "car", "plant",
+    "loudspeaker", "dressing_table", "shoes_cabinet", "towel_rack", "water_dispenser",
+)
+#: The class of a house's doorway frames: EQA's planner goal looks through them.
+DOORWAY = "doorway"
+
+
+@dataclass(frozen=True)
+class Vocabulary:
+    """The classes one kind of scene is described in, as perception, knowledge and planning use them."""
+
+    name: str
+    object_classes: tuple[str, ...]  # things that can be picked up and put (IQUAD's small objects)
+    receptacle_classes: tuple[str, ...]  # places to go to, look at and into
+    openable: frozenset[str]
+    can_contain: Mapping[str, frozenset[str]]  # receptacle class -> object classes it can hold
+
+    @property
+    def classes(self) -> tuple[str, ...]:
+        return self.object_classes + self.receptacle_classes
+
+    def can_hold(self, receptacle_class: str, object_class: str) -> bool:
+        return object_class in self.can_contain.get(receptacle_class, frozenset())
+
+
+IQUAD = Vocabulary("iquad", SMALL_OBJECT_CLASSES, IQUAD_RECEPTACLE_CLASSES, OPENABLE_CLASSES, CAN_CONTAIN)
+EQA = Vocabulary("eqa", (), EQA_OBJECT_CLASSES + (DOORWAY,), frozenset(), {})
+
+
+def class_of_instance(instance_id: str) -> str | None:
+    """The class a simulator id stands for, in the vocabulary of its scene: IQUAD's for a
+    kitchen's ("Cabinet|+00.68|+02.02|-02.46" -> Cabinet, "Mug|1" -> Mug), EQA's for a house's
+    ("sofa|1" -> sofa, "doorway|2" -> doorway); None for a class outside both."""
+    name = instance_id.split("|", 1)[0]
+    if name in SMALL_OBJECT_CLASSES or name in EQA.receptacle_classes:
+        return name
+    return AI2THOR_TO_IQUAD.get(name)
+
+
 def iquad_class(ai2thor_class: str) -> str:
     """IQUAD receptacle class of an AI2-THOR receptacle class."""
     try:
@@ -97,5 +151,8 @@ def iquad_class(ai2thor_class: str) -> str:
 
 
 def can_contain(receptacle_class: str, object_class: str) -> bool:
-    """Whether a receptacle of this IQUAD (or AI2-THOR) class can hold the object class."""
+    """Whether a receptacle of this IQUAD (or AI2-THOR) class can hold the object class; an
+    EQA class holds nothing."""
+    if receptacle_class in EQA.receptacle_classes:
+        return False
     return object_class in CAN_CONTAIN[AI2THOR_TO_IQUAD.get(receptacle_class, receptacle_class)]

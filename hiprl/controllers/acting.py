@@ -10,7 +10,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
-from hiprl.sim.types import Action, Observation, StepResult
+from hiprl.sim.types import Action, AgentPose, Observation, StepResult
 
 
 class BudgetExhausted(Exception):
@@ -57,10 +57,11 @@ class Actor:
         finally:
             self.seconds[activity] += time.perf_counter() - start
 
-    def reset(self, seed: int) -> Observation:
-        """Start the episode; nothing is rendered (the first look asks for what it needs)."""
+    def reset(self, seed: int, pose: AgentPose | None = None) -> Observation:
+        """Start the episode, at `pose` if given (else the simulator's seeded start); nothing is
+        rendered (the first look asks for what it needs)."""
         with self.timed("simulator"):
-            self.observation = self.sim.reset(seed=seed, modalities=())
+            self.observation = self.sim.reset(seed=seed, pose=pose, modalities=())
         return self.observation
 
     def step(self, name: str, object_id: str | None = None, modalities: Sequence[str] = (),

@@ -40,7 +40,7 @@ GRID_MARGIN = 4  # cells of map beyond the reachable floor: the furniture and wa
 class EpisodeOutcome:
     """What an agent did in one episode."""
 
-    answer: Answer | None  # IQA: bool (existence, contains) or int (counting); VSP: None
+    answer: Answer | None  # IQA: bool (existence, contains) or int (counting); EQA: a word; VSP: None
     length: int  # primitive actions taken, every one counted
     status: str  # why it stopped: goal_reached, impossible, budget_exhausted, planner_failed, ...
     trace: list[dict[str, Any]] = field(default_factory=list)  # what each controller did
@@ -49,14 +49,16 @@ class EpisodeOutcome:
 
 
 def goal_of(episode: Any) -> Goal:
-    """The knowledge state's goal for an IQA or VSP episode."""
+    """The knowledge state's goal for an IQA, VSP or EQA episode."""
+    if hasattr(episode, "house"):  # EQA: about one piece of furniture of a house
+        return Goal("eqa", episode.object, asks=episode.type)
     if hasattr(episode, "question"):
         if episode.type not in ("existence", "counting", "contains"):
             raise ValueError(f"unknown IQA question type {episode.type!r}")
         return Goal(f"iqa_{episode.type}", episode.object, episode.container)
     if hasattr(episode, "target"):
         return Goal("vsp", episode.object, episode.target)
-    raise ValueError(f"not an IQA or VSP episode: {episode!r}")
+    raise ValueError(f"not an IQA, VSP or EQA episode: {episode!r}")
 
 
 def _planner(planner: Planner | str) -> Planner:
@@ -72,7 +74,7 @@ class EpisodeControllers:
                  merge_overlap: float | None = None, search_unseen: bool = True, min_views: int = 1):
         planner.reset()  # nothing an earlier episode planned may change this one's plans
         self.actor = Actor(sim, max_steps)
-        self.actor.reset(episode.seed)
+        self.actor.reset(episode.seed, getattr(episode, "start_pose", None))  # EQA's start is the episode's
         layout = sim.layout
         self.knowledge = KnowledgeState(GridFrame.around(layout.floor, margin=GRID_MARGIN))
         view = self.knowledge.view
@@ -90,11 +92,13 @@ class EpisodeControllers:
             for spec in layout.receptacles:
                 fusion.writer.add_receptacle(spec.iquad_type, Box3D.from_centre(spec.center, spec.size), 1.0,
                                              spec.object_id, spec.openable, spec.opening_pose)
-        self.observer = Observer(self.actor, detector, fusion, self.navigator)
+        # EQA's Answerer names colours: its looks carry RGB, for the records' colour features.
+        colour_modalities = ("rgb",) if self.goal.template == "eqa" else ()
+        self.observer = Observer(self.actor, detector, fusion, self.navigator, extra_modalities=colour_modalities)
         self.planner = PlannerController(view, self.knowledge.claim_interaction(), self.actor, self.navigator,
                                          self.observer, planner, domain_text, timeout=planner_timeout,
                                          replan_every_step=replan_every_step, prune=prune_problem,
-                                         search_unseen=search_unseen)
+                                         search_unseen=search_unseen, vocabulary=sim.vocabulary)
         self.trace: list[dict[str, Any]] = []
 
     def plan(self) -> PlannerResult:

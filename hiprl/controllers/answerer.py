@@ -1,20 +1,44 @@
-"""The rule-based Answerer: IQA answers read off the knowledge state.
+"""The rule-based Answerer: IQA and EQA answers read off the knowledge state.
 
-existence: some object of the class is known; counting: how many are known
+IQA. existence: some object of the class is known; counting: how many are known
 (IQUAD's answers go up to 3); contains: some object of the class is known to
 be in a receptacle of the container class. VSP has no answer.
+
+EQA, about the question's subject (the record of its class the agent looked at, else
+the first seen):
+- color, color_room: the colour namer's name for the colour feature of the subject's
+  pixels (hiprl.perception.colour), from the view that showed the most of it;
+- relate ("what is next to the sofa?"): the class of the known piece of furniture
+  whose box comes nearest the subject's on the floor plane;
+- location: the room type most probable given the classes of the furniture known
+  within ROOM_RADIUS of the subject, by the houses' furniture statistics (each room
+  type's chance of holding each class, hiprl.sim.house_layout.ROOM_FURNITURE), with
+  every room type equally likely beforehand.
+No subject known, or nothing to read: no answer (None), which is wrong.
 """
 
 from __future__ import annotations
 
-from hiprl.knowledge import Goal, KnowledgeView
+import math
+from functools import cache
+
+import numpy as np
+
+from hiprl.knowledge import Goal, KnowledgeView, KnownReceptacle
+from hiprl.ontology import DOORWAY
+from hiprl.perception.colour import ColourNamer
+from hiprl.sim.house_layout import ROOM_FURNITURE, ROOM_TYPES
 
 MAX_COUNT = 3  # IQUAD's counting answers are 0..3
+ROOM_RADIUS = 3.0  # metres from the subject's box: about a room's half-width
+UNLIKELY = 0.02  # the chance given a class a room type never holds (a stray record, a wide radius)
 
-Answer = bool | int
+Answer = bool | int | str
 
 
 def answer(view: KnowledgeView, goal: Goal) -> Answer | None:
+    if goal.template == "eqa":
+        return eqa_answer(view, goal)
     matching = [o for o in view.objects() if o.object_class == goal.object_class]
     if goal.template == "iqa_existence":
         return bool(matching)
@@ -24,3 +48,45 @@ def answer(view: KnowledgeView, goal: Goal) -> Answer | None:
         classes = {r.record_id: r.receptacle_class for r in view.receptacles()}
         return any(classes.get(o.container) == goal.receptacle_class for o in matching)
     return None
+
+
+def eqa_answer(view: KnowledgeView, goal: Goal) -> str | None:
+    furniture = [k for k in view.receptacles() if k.receptacle_class != DOORWAY]
+    candidates = [k for k in furniture if k.receptacle_class == goal.object_class]
+    if not candidates:
+        return None
+    subject = next((k for k in candidates if k.status.checked), candidates[0])
+    others = [k for k in furniture if k.record_id != subject.record_id]
+    if goal.asks in ("color", "color_room"):
+        colour = subject.record.colour
+        return None if colour is None else ColourNamer.load().name(colour)
+    if goal.asks == "relate":
+        nearest = min(others, key=lambda k: _floor_gap(subject, k), default=None)
+        return None if nearest is None else nearest.receptacle_class
+    if goal.asks == "location":
+        around = [k.receptacle_class for k in others if _floor_gap(subject, k) <= ROOM_RADIUS]
+        return most_likely_room(subject.receptacle_class, around)
+    raise ValueError(f"unknown EQA question type {goal.asks!r}")
+
+
+def most_likely_room(subject_class: str, nearby_classes: list[str]) -> str:
+    """The room type that best explains a subject's class and the classes around it."""
+    chances = _room_chances()
+
+    def log_likelihood(room_type: str) -> float:
+        return sum(math.log(chances[room_type].get(c, UNLIKELY)) for c in [subject_class, *nearby_classes])
+
+    return max(ROOM_TYPES, key=log_likelihood)  # ties: ROOM_TYPES' order
+
+
+@cache
+def _room_chances() -> dict[str, dict[str, float]]:
+    return {room_type: {c: max(p, UNLIKELY) for c, p, _ in ROOM_FURNITURE[room_type]} for room_type in ROOM_TYPES}
+
+
+def _floor_gap(a: KnownReceptacle, b: KnownReceptacle) -> float:
+    """Distance between two boxes' footprints (0 where they touch or overlap)."""
+    lo_a, hi_a = np.asarray(a.record.box.min), np.asarray(a.record.box.max)
+    lo_b, hi_b = np.asarray(b.record.box.min), np.asarray(b.record.box.max)
+    gap = np.maximum(np.maximum(lo_a - hi_b, lo_b - hi_a), 0.0)[[0, 2]]
+    return float(np.hypot(*gap))

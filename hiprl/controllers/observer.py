@@ -18,7 +18,7 @@ class Observer:
     """
 
     def __init__(self, actor: Actor, detector: Detector, fusion: DetectionFusion, navigator: Navigator,
-                 min_target_overlap: float = 0.5):
+                 min_target_overlap: float = 0.5, extra_modalities: tuple[str, ...] = ()):
         if not 0.0 < min_target_overlap <= 1.0:
             raise ValueError(f"min_target_overlap must be in (0, 1], got {min_target_overlap}")
         self.actor = actor
@@ -26,7 +26,10 @@ class Observer:
         self.fusion = fusion
         self.navigator = navigator
         self.min_target_overlap = min_target_overlap
-        self.modalities = tuple(dict.fromkeys(tuple(detector.modalities) + tuple(navigator.depth.depth_modalities)))
+        # What a look renders: the detector's and the map's needs, and what else the agent reads
+        # off its views (`extra_modalities`: RGB for EQA's colours).
+        self.modalities = tuple(dict.fromkeys(tuple(detector.modalities) + tuple(navigator.depth.depth_modalities)
+                                              + tuple(extra_modalities)))
         self.calls = 0
         self._view: tuple[int, list[Detection]] | None = None  # (actor steps when seen, its detections)
 

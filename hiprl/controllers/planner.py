@@ -40,7 +40,7 @@ from hiprl.controllers.navigator import Navigator
 from hiprl.controllers.observer import Observer
 from hiprl.controllers.search import UNREACHABLE
 from hiprl.knowledge import FREE, Goal, InteractionWriter, KnowledgeView, KnownObject, KnownReceptacle
-from hiprl.ontology import can_contain
+from hiprl.ontology import DOORWAY, IQUAD, Vocabulary, can_contain
 from hiprl.planning import (
     CloseObject,
     GotoLocation,
@@ -54,6 +54,7 @@ from hiprl.planning import (
     PutObject,
     ReceptacleState,
     build_problem,
+    load_goal,
 )
 from hiprl.sim.types import CAMERA_HEIGHT, GRID_SIZE, HORIZONS, INTERACTION_DISTANCE, AgentPose
 
@@ -66,6 +67,7 @@ RELEVANT_RECEPTACLES: dict[str, Callable[[str, Goal], bool]] = {
     "iqa_counting": lambda rclass, goal: can_contain(rclass, goal.object_class),
     "iqa_contains": lambda rclass, goal: rclass == goal.receptacle_class,
     "vsp": lambda rclass, goal: rclass == goal.receptacle_class,
+    "eqa": lambda rclass, goal: rclass in (goal.object_class, DOORWAY),
 }
 #: Ids of the objects `search_unseen` assumes; a plan never gets to pick one up, since
 #: opening its receptacle checks it, which changes the facts and so replans.
@@ -128,7 +130,7 @@ class PlannerController:
     def __init__(self, view: KnowledgeView, writer: InteractionWriter, actor: Actor, navigator: Navigator,
                  observer: Observer, planner: Planner, domain_text: str, timeout: float = 10.0,
                  replan_every_step: bool = False, max_plans: int = 400, prune: bool = True,
-                 search_unseen: bool = True):
+                 search_unseen: bool = True, vocabulary: Vocabulary = IQUAD):
         self.view = view
         self.writer = writer
         self.actor = actor
@@ -144,6 +146,7 @@ class PlannerController:
         # receptacle that can hold it, so that the plan opens the nearest and looks (the paper's
         # planner looks wherever "it has observed a location where the object can be").
         self.search_unseen = search_unseen
+        self.vocabulary = vocabulary  # the classes the scene's problems are typed in
         self.plans = 0
         self._failure = ""
 
@@ -259,10 +262,11 @@ class PlannerController:
             raise ValueError("the planner needs a goal in the knowledge state")
         with self.actor.timed("planning state"):
             state, locations, receptacles_at = self.planning_state()
-            bindings = {"object_type": goal.object_class}
-            if goal.receptacle_class is not None:
-                bindings["receptacle_type"] = goal.receptacle_class
-            problem = build_problem(state, goal.template, **bindings)
+            template = load_goal(goal.template)
+            bindings = {"object_type": goal.object_class, "subject_type": goal.object_class,
+                        "receptacle_type": goal.receptacle_class}
+            problem = build_problem(state, template, vocabulary=self.vocabulary,
+                                    **{k: v for k, v in bindings.items() if k in template.placeholders})
         with self.actor.timed("planner"):
             result = self.planner.solve(self.domain_text, problem.text, timeout=self.timeout)
         self.plans += 1
@@ -279,6 +283,13 @@ class PlannerController:
         point = self.observer.point_at(record_class, record.box)
         return {"point": point} if point is not None else None
 
+    def _look_back(self) -> None:
+        """Standing in a doorway, look into the room behind as well: a doorway's pose faces one of
+        the two rooms it joins, and looking through it means seeing both."""
+        for _ in range(2):
+            self.actor.step("RotateRight")
+        self.observer.look()
+
     def _execute(self, action, plan: _Plan) -> bool:
         """Carry out one plan action; update the interaction section as the domain says."""
         if isinstance(action, GotoLocation):
@@ -286,6 +297,9 @@ class PlannerController:
             opening_next = bool(plan.steps) and isinstance(plan.steps[0], OpenObject) and result.arrived
             if not opening_next:  # else the view with the door open, from this same pose, comes next
                 self.observer.look()
+            arrived_at = plan.receptacles_at.get(action.end, [])
+            if result.arrived and any(self.view.receptacle(r).receptacle_class == DOORWAY for r in arrived_at):
+                self._look_back()
             self._failure = result.reason
             for receptacle_id in plan.receptacles_at.get(action.end, []):
                 if not result.arrived:

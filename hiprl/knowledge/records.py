@@ -85,16 +85,21 @@ class ObjectRecord:
 class ReceptacleRecord:
     """A receptacle the Object Detector has seen (or, for the oracle, was given).
 
-    `interaction_pose` is where the agent stands to open it or reach into it.
+    `interaction_pose` is where the agent stands to open it or reach into it (or, for EQA's
+    furniture and doorways, to look at or through it). `colour` is the colour feature
+    (hiprl.perception.colour) of its pixels in the view that showed the most of them,
+    `colour_pixels` of them; None where no view carried RGB.
     """
 
     record_id: str
-    receptacle_class: str  # IQUAD receptacle class
+    receptacle_class: str  # a receptacle class of the scene's vocabulary
     box: Box3D
     score: float
     instance_id: str | None
     openable: bool
     interaction_pose: AgentPose | None
+    colour: tuple[float, ...] | None = None
+    colour_pixels: int = 0
 
 
 @dataclass(frozen=True)
@@ -143,9 +148,12 @@ class Goal:
     """The task, in the terms the goal templates and the Answerer use.
 
     `template` names a goal template (iqa_existence, iqa_counting,
-    iqa_contains, vsp); `receptacle_class` is None for whole-room questions.
+    iqa_contains, vsp, eqa); `receptacle_class` is None for whole-room questions.
+    For EQA, `object_class` is the class the question is about (a piece of furniture)
+    and `asks` what the Answerer reads off it: location, color, color_room or relate.
     """
 
     template: str
     object_class: str
     receptacle_class: str | None = None
+    asks: str | None = None

@@ -212,10 +212,11 @@ class DetectionsWriter:
         self.__detections.objects[record_id] = dataclasses.replace(self.__detections.objects[record_id], **changes)
 
     def add_receptacle(self, receptacle_class: str, box: Box3D, score: float, instance_id: str | None,
-                       openable: bool, interaction_pose: AgentPose | None) -> str:
+                       openable: bool, interaction_pose: AgentPose | None,
+                       colour: tuple[float, ...] | None = None, colour_pixels: int = 0) -> str:
         record_id = f"rec{next(self.__detections.ids)}"
         self.__detections.receptacles[record_id] = ReceptacleRecord(
-            record_id, receptacle_class, box, score, instance_id, openable, interaction_pose)
+            record_id, receptacle_class, box, score, instance_id, openable, interaction_pose, colour, colour_pixels)
         return record_id
 
     def update_receptacle(self, record_id: str, **changes) -> None:

@@ -28,8 +28,14 @@ from hiprl.learning.network import ANSWERS
 from hiprl.learning.policy import Policy, load_policy, run_episode
 from hiprl.perception import Detector, GroundTruthDetector
 from hiprl.planning import Planner, get_planner
+from hiprl.tasks.eqa import EQAEpisode
+from hiprl.tasks.eqa import language_only_answer as eqa_language_only_answer
 
 CHECKPOINTS_DIR = Path(__file__).resolve().parent / "checkpoints"
+
+
+#: The tasks the learned controllers' hierarchical environment plays (EQA's houses are not yet one).
+KITCHEN_TASKS = ("iqa", "vsp")
 
 
 def shipped_checkpoint(kind: str, task: str) -> Path:
@@ -87,6 +93,9 @@ class _LearnedAgent(_KitchenEpisodeAgent):
             self.policy(self.task)
 
     def policy(self, task: str) -> Policy:
+        if task not in KITCHEN_TASKS:
+            raise ValueError(f"controller {self.kind!r} has no Meta-Controller for task {task!r}: its environment and "
+                             f"training are the kitchens' ({', '.join(KITCHEN_TASKS)}); use controller=planner_only")
         if task not in self._policies:
             path = self.checkpoint or shipped_checkpoint(self.kind, task)
             self._policies[task] = load_policy(path, task=task, kind=self.kind, greedy=self.greedy)
@@ -155,8 +164,10 @@ class ScriptedHierarchyAgent(_KitchenEpisodeAgent):
 
 @dataclass
 class LanguageOnlyAgent:
-    """SSPL's baseline b: the accuracy the question's wording gives away. On VSP it does
-    nothing, so it never succeeds (every VSP task needs actions)."""
+    """SSPL's baseline b: the accuracy the question's wording gives away: IQA's from the
+    trained bag-of-words model, EQA's from the training houses' answers to the same question
+    (hiprl.tasks.eqa.language_only_answer). On VSP it does nothing, so it never succeeds
+    (every VSP task needs actions)."""
 
     checkpoint: str = str(DEFAULT_CHECKPOINT)
     _model: LanguageOnlyModel = field(init=False, repr=False)
@@ -167,5 +178,10 @@ class LanguageOnlyAgent:
     def run_episode(self, sim: Any, task: Any, episode: Any) -> EpisodeOutcome:
         sim.reset(episode.seed)  # judged on the room as it starts: no action was taken
         question = getattr(episode, "question", None)
-        answer = None if question is None else self._model.answer(question)
+        if question is None:
+            answer = None
+        elif isinstance(episode, EQAEpisode):  # EQA's words: the training houses' commonest answer
+            answer = eqa_language_only_answer(question)
+        else:
+            answer = self._model.answer(question)
         return EpisodeOutcome(answer, 0, "answered" if question is not None else "stopped")

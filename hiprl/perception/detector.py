@@ -15,7 +15,8 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from hiprl.knowledge.records import Box3D
-from hiprl.ontology import AI2THOR_TO_IQUAD, SMALL_OBJECT_CLASSES
+from hiprl.ontology import IQUAD, SMALL_OBJECT_CLASSES, class_of_instance
+from hiprl.perception.colour import colour_feature
 from hiprl.perception.geometry import Intrinsics, backproject
 from hiprl.sim.types import AgentPose, Observation
 
@@ -24,12 +25,15 @@ from hiprl.sim.types import AgentPose, Observation
 class Detection:
     """One object seen in one view.
 
-    `object_class` is an IQUAD class (small object or receptacle);
+    `object_class` is a class of the scene's vocabulary (hiprl.ontology: IQUAD's small
+    objects and receptacles, or EQA's furniture and doorways);
     `instance_id` is the simulator's id when the detector knows it (GT does,
     a learned detector does not), which lets fusion tell two touching objects
     apart and lets interactions name their target. `point` is an image point
     (x, y in [0, 1], x rightwards, y downwards) on the detection's own pixels,
     the one nearest their mean: what an interaction names when no id is known.
+    `colour` is the colour feature of its pixels (hiprl.perception.colour) when the
+    observation carried RGB, else None.
     """
 
     object_class: str
@@ -38,6 +42,7 @@ class Detection:
     pixels: int
     instance_id: str | None = None
     point: tuple[float, float] | None = None
+    colour: tuple[float, ...] | None = None
 
     @property
     def is_receptacle(self) -> bool:
@@ -86,10 +91,8 @@ def depth_estimator_of(detector: Detector) -> DepthEstimator:
 
 def iquad_class_of_instance(instance_id: str) -> str | None:
     """IQUAD class of a simulator id ("Cabinet|+00.68|+02.02|-02.46", "Mug|1"), None if outside IQUAD."""
-    name = instance_id.split("|", 1)[0]
-    if name in SMALL_OBJECT_CLASSES:
-        return name
-    return AI2THOR_TO_IQUAD.get(name)
+    object_class = class_of_instance(instance_id)
+    return object_class if object_class in IQUAD.classes else None
 
 
 def box_of_pixels(pixels: np.ndarray, depth: np.ndarray, pose: AgentPose, intrinsics: Intrinsics,
@@ -141,17 +144,19 @@ class GroundTruthDetector:
         counts = np.bincount(labels, minlength=len(observation.instance_ids))
         order = np.argsort(labels, kind="stable")
         starts = np.concatenate([[0], np.cumsum(counts)])
+        rgb = None if observation.rgb is None else observation.rgb.reshape(-1, 3)
         detections = []
         for index in np.flatnonzero(counts >= self.min_pixels):
             instance_id = observation.instance_ids[index]
             if index == 0 or instance_id == observation.held_object:
                 continue
-            object_class = iquad_class_of_instance(instance_id)
+            object_class = class_of_instance(instance_id)
             if object_class is None:
                 continue
-            lifted = box_of_pixels(order[starts[index]:starts[index + 1]], depth, observation.pose,
-                                   intrinsics, self.min_pixels)
+            instance_pixels = order[starts[index]:starts[index + 1]]
+            lifted = box_of_pixels(instance_pixels, depth, observation.pose, intrinsics, self.min_pixels)
             if lifted is not None:
                 box, pixels, point = lifted
-                detections.append(Detection(object_class, box, 1.0, pixels, instance_id, point))
+                colour = None if rgb is None else colour_feature(rgb[instance_pixels])
+                detections.append(Detection(object_class, box, 1.0, pixels, instance_id, point, colour))
         return detections

@@ -17,6 +17,9 @@ is held as a candidate, not written, until detections in that many views
 and score they add up to. Detections with ids are written at once: the id
 already says they are real.
 
+A receptacle record keeps the colour feature of the detection that showed the most
+of it (EQA's "what color is the sofa?" reads it).
+
 Each small object is assigned the receptacle that contains or supports it:
 among known receptacles that can hold its class, the one whose box is
 nearest its centre (0 inside), the smaller one on ties, within
@@ -54,6 +57,13 @@ class FusionResult:
     new_objects: tuple[str, ...]
     new_receptacles: tuple[str, ...]
     updated: tuple[str, ...]
+
+
+def _colour_of(detection: Detection) -> dict:
+    """A record's colour fields from one detection (none where the view had no RGB)."""
+    if detection.colour is None:
+        return {}
+    return {"colour": detection.colour, "colour_pixels": detection.pixels}
 
 
 class DetectionFusion:
@@ -134,10 +144,13 @@ class DetectionFusion:
                 pose = self.interaction_poses.get(detection.instance_id) if detection.instance_id else None
                 new_receptacles.append(self.writer.add_receptacle(
                     detection.object_class, detection.box, detection.score, detection.instance_id,
-                    openable=detection.object_class in OPENABLE_CLASSES, interaction_pose=pose))
+                    openable=detection.object_class in OPENABLE_CLASSES, interaction_pose=pose,
+                    **_colour_of(detection)))
             else:
+                closer_look = detection.colour is not None and detection.pixels > record.colour_pixels
                 self.writer.update_receptacle(record.record_id, box=record.box.union(detection.box),
-                                              score=max(record.score, detection.score))
+                                              score=max(record.score, detection.score),
+                                              **(_colour_of(detection) if closer_look else {}))
                 updated.append(record.record_id)
         receptacles = [k.record for k in self.view.receptacles()]
         for detection in (d for d in detections if not d.is_receptacle):

@@ -1,28 +1,32 @@
 """Goal templates: plain PDDL `(:goal ...)` files in domains/goals/ with named placeholders.
 
-A placeholder is a name in braces, `{object_type}` or `{receptacle_type}`; it is
-replaced by the PDDL constant of the class it is bound to (`object_type="Mug"`
-gives `mugtype`, the problem writer's constant for the Mug otype). Everything
-else in the file is PDDL; `;` starts a comment. A file that does not parse, or
-that uses a placeholder this module does not know, fails in one line naming it.
+A placeholder is a name in braces, `{object_type}`, `{receptacle_type}` or
+`{subject_type}`; it is replaced by the PDDL constant of the class it is bound to
+(`object_type="Mug"` gives `mugtype`, the problem writer's constant for the Mug
+otype). `subject_type` is any class of the vocabulary, object or receptacle: what an
+EQA question is about. Everything else in the file is PDDL; `;` starts a comment. A
+file that does not parse, or that uses a placeholder this module does not know,
+fails in one line naming it; so does a binding to a class outside the vocabulary.
 """
 
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from hiprl.ontology import IQUAD_RECEPTACLE_CLASSES, SMALL_OBJECT_CLASSES
+from hiprl.ontology import IQUAD, Vocabulary
 from hiprl.planning.sexpr import PddlError, parse
 from hiprl.resources import DOMAINS_DIR
 
 GOALS_DIR = DOMAINS_DIR / "goals"
 
-#: Placeholder name -> the classes it may be bound to.
-PLACEHOLDERS: dict[str, tuple[str, ...]] = {
-    "object_type": SMALL_OBJECT_CLASSES,
-    "receptacle_type": IQUAD_RECEPTACLE_CLASSES,
+#: Placeholder name -> the classes of a vocabulary it may be bound to.
+PLACEHOLDERS: dict[str, Callable[[Vocabulary], tuple[str, ...]]] = {
+    "object_type": lambda vocabulary: vocabulary.object_classes,
+    "receptacle_type": lambda vocabulary: vocabulary.receptacle_classes,
+    "subject_type": lambda vocabulary: vocabulary.classes,
 }
 
 _PLACEHOLDER = re.compile(r"\{([^{}\s]*)\}")
@@ -63,17 +67,18 @@ class GoalTemplate:
             raise PddlError(source, goal.line, "a goal template holds exactly one '(:goal CONDITION)'")
         return cls(name=name, text=text, source=source, placeholders=frozenset(used))
 
-    def render(self, **bindings: str) -> str:
+    def render(self, vocabulary: Vocabulary = IQUAD, **bindings: str) -> str:
         """The `(:goal ...)` text with every placeholder replaced by its class's constant."""
         missing = self.placeholders - bindings.keys()
         if missing:
             raise ValueError(f"{self.source}: goal needs {', '.join(sorted(missing))}")
         for key, value in bindings.items():
-            allowed = PLACEHOLDERS.get(key)
-            if allowed is None:
+            classes_of = PLACEHOLDERS.get(key)
+            if classes_of is None:
                 raise ValueError(
                     f"{self.source}: unknown goal binding {key!r} (known: {', '.join(PLACEHOLDERS)})"
                 )
+            allowed = classes_of(vocabulary)
             if value not in allowed:
                 raise ValueError(f"{self.source}: {key}={value!r} is not one of {', '.join(allowed)}")
         code = "\n".join(line.split(";", 1)[0].rstrip() for line in self.text.splitlines())

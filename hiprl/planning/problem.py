@@ -10,6 +10,9 @@ the objects they act on (`PlanningProblem.resolve`).
 The text is lower case and in the section order the planners want, so
 normalising it is a no-op (see pddl.normalise_problem's fast path).
 
+Classes are typed in a vocabulary (hiprl.ontology): IQUAD's by default, EQA's for
+the houses, where furniture and doorways are receptacles holding nothing.
+
 Only the locations something can happen at are written (the agent's, and
 those of receptacles and known objects): the planner grounds one GotoLocation
 per ordered pair, so every extra location costs grounding time for nothing.
@@ -21,7 +24,7 @@ import re
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
-from hiprl.ontology import CAN_CONTAIN, IQUAD_RECEPTACLE_CLASSES, OPENABLE_CLASSES, SMALL_OBJECT_CLASSES
+from hiprl.ontology import IQUAD, OPENABLE_CLASSES, Vocabulary
 from hiprl.planning.goals import GoalTemplate, load_goal, type_constant
 from hiprl.planning.result import PlanAction, PlanResult
 
@@ -67,9 +70,9 @@ RESERVED_WORDS = frozenset(
 @dataclass(frozen=True)
 class ReceptacleState:
     id: str
-    receptacle_class: str  # IQUAD class: Cabinet, Fridge, TableTop, ...
+    receptacle_class: str  # a receptacle class of the vocabulary: Cabinet, Fridge, TableTop, ...
     location: str
-    openable: bool | None = None  # None: as the class is (ontology.OPENABLE_CLASSES)
+    openable: bool | None = None  # None: as the IQUAD class is (ontology.OPENABLE_CLASSES)
     opened: bool = False
     checked: bool = False
     full: bool = False
@@ -82,7 +85,7 @@ class ReceptacleState:
 @dataclass(frozen=True)
 class ObjectState:
     id: str
-    object_class: str  # one of ontology.SMALL_OBJECT_CLASSES
+    object_class: str  # an object class of the vocabulary (IQUAD's small objects)
     receptacle: str | None  # id of the receptacle holding it; None while the agent holds it
     location: str | None = None  # where it can be picked up from; None: its receptacle's location
 
@@ -160,13 +163,15 @@ def build_problem(
     *,
     domain_name: str = DOMAIN_NAME,
     problem_name: str = "hiprl_state",
+    vocabulary: Vocabulary = IQUAD,
     **bindings: str,
 ) -> PlanningProblem:
-    """The PDDL problem for `state` and `goal` (a template, a template name or path, or goal text)."""
-    goal_text = _goal_text(goal, bindings)
-    _check(state)
+    """The PDDL problem for `state` and `goal` (a template, a template name or path, or goal
+    text), with the classes of `vocabulary` as its rtype and otype constants."""
+    goal_text = _goal_text(goal, bindings, vocabulary)
+    _check(state, vocabulary)
     names = NameMap()
-    for reserved in (AGENT, *map(type_constant, SMALL_OBJECT_CLASSES + IQUAD_RECEPTACLE_CLASSES)):
+    for reserved in (AGENT, *map(type_constant, vocabulary.classes)):
         names.add(reserved)
     locations = state.relevant_locations()
     loc = {name: names.add(name) for name in locations}
@@ -178,8 +183,8 @@ def build_problem(
         _typed(loc.values(), "location"),
         _typed(rec.values(), "receptacle"),
         _typed(obj.values(), "object"),
-        _typed(map(type_constant, IQUAD_RECEPTACLE_CLASSES), "rtype"),
-        _typed(map(type_constant, SMALL_OBJECT_CLASSES), "otype"),
+        _typed(map(type_constant, vocabulary.receptacle_classes), "rtype"),
+        _typed(map(type_constant, vocabulary.object_classes), "otype"),
     ]
     init = [f"(atlocation {AGENT} {loc[state.agent_location]})"]
     if state.held is not None:
@@ -205,10 +210,10 @@ def build_problem(
             where = o.location if o.location is not None else receptacle_location[o.receptacle]
             init.append(f"(inreceptacle {obj[o.id]} {rec[o.receptacle]})")
             init.append(f"(objectatlocation {obj[o.id]} {loc[where]})")
-    for rclass, oclasses in CAN_CONTAIN.items():
+    for rclass, oclasses in vocabulary.can_contain.items():
         init += [
             f"(cancontain {type_constant(rclass)} {type_constant(oclass)})"
-            for oclass in SMALL_OBJECT_CLASSES
+            for oclass in vocabulary.object_classes
             if oclass in oclasses
         ]
     init += [f"(= (distance {loc[a]} {loc[b]}) {state.distance(a, b)})" for a in locations for b in locations]
@@ -229,39 +234,40 @@ def build_problem(
     return PlanningProblem(text=text, names=names)
 
 
-def write_problem(state: PlanningState, goal: GoalTemplate | str, **bindings: str) -> str:
+def write_problem(state: PlanningState, goal: GoalTemplate | str, vocabulary: Vocabulary = IQUAD,
+                  **bindings: str) -> str:
     """PDDL problem text; use `build_problem` to also get the id <-> name mapping."""
-    return build_problem(state, goal, **bindings).text
+    return build_problem(state, goal, vocabulary=vocabulary, **bindings).text
 
 
-def _goal_text(goal: GoalTemplate | str, bindings: dict[str, str]) -> str:
+def _goal_text(goal: GoalTemplate | str, bindings: dict[str, str], vocabulary: Vocabulary) -> str:
     if isinstance(goal, str) and "(" in goal:
         goal = GoalTemplate.from_text(goal)
     elif isinstance(goal, str):
         goal = load_goal(goal)
-    return goal.render(**bindings)
+    return goal.render(vocabulary, **bindings)
 
 
-def _check(state: PlanningState) -> None:
+def _check(state: PlanningState, vocabulary: Vocabulary) -> None:
     known_locations = set(state.locations)
     receptacle_ids = {r.id for r in state.receptacles}
     object_ids = {o.id for o in state.objects}
     if state.agent_location not in known_locations:
         raise ValueError(f"agent location {state.agent_location!r} is not among the state's locations")
     for r in state.receptacles:
-        if r.receptacle_class not in IQUAD_RECEPTACLE_CLASSES:
+        if r.receptacle_class not in vocabulary.receptacle_classes:
             raise ValueError(
-                f"receptacle {r.id!r}: class {r.receptacle_class!r} is not an IQUAD class "
-                f"({', '.join(IQUAD_RECEPTACLE_CLASSES)})"
+                f"receptacle {r.id!r}: class {r.receptacle_class!r} is not a receptacle class of "
+                f"{vocabulary.name.upper()} ({', '.join(vocabulary.receptacle_classes)})"
             )
         if r.location not in known_locations:
             raise ValueError(
                 f"receptacle {r.id!r}: location {r.location!r} is not among the state's locations"
             )
     for o in state.objects:
-        if o.object_class not in SMALL_OBJECT_CLASSES:
+        if o.object_class not in vocabulary.object_classes:
             raise ValueError(
-                f"object {o.id!r}: class {o.object_class!r} is not one of {', '.join(SMALL_OBJECT_CLASSES)}"
+                f"object {o.id!r}: class {o.object_class!r} is not one of {', '.join(vocabulary.object_classes)}"
             )
         if o.receptacle is None and o.id != state.held:
             raise ValueError(f"object {o.id!r} is in no receptacle but the agent does not hold it")

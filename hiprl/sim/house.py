@@ -5,14 +5,17 @@ of a kitchen: it keeps the kitchens' agent rules (0.25 m MoveAhead onto reachabl
 90 degree turns, horizons -30..60, every action one step, the same failure reasons), their
 cameras (RGB, z-depth and instance masks rendered only when asked, by OpenGL or ray casting)
 and their visibility rule, and replaces the scene, the episode and the metadata:
-- the house's large objects are its fixed furniture, in the place of a kitchen's receptacles:
-  instance i of a segmentation is the layout's i-th object (index 0: walls, floors, ceiling),
+- the house's receptacles (hiprl.sim.house_layout: its large objects, then its doorways' frames,
+  the landmarks the planning agent goes to and looks at) are fixed, in the place of a kitchen's:
+  instance i of a segmentation is the layout's i-th receptacle, so the furniture keeps its
+  indices and the frames ("doorway|k") come after it (index 0: walls, floors, ceiling);
   OpenObject on one fails with "not openable" and PickupObject with "not pickupable";
 - there are no small objects, so an episode (`reset(seed)`) is the house and a start pose:
   the seeded reachable pose of hiprl.sim.spawn.start_pose, or the one given (EQA's start
   10 actions from its subject is hiprl.sim.house_layout.start_pose_near);
 - metadata lists every object as a HouseObjectState: its EQA class, colour name and room, its
-  box, and whether it is visible (in view, unoccluded, within 1.5 m).
+  box, and whether it is visible (in view, unoccluded, within 1.5 m). Door frames are not listed:
+  EQA asks about the furniture only, and its answers come from here.
 Same house and seed, same episode.
 """
 
@@ -23,6 +26,7 @@ from collections.abc import Sequence
 import mujoco
 import numpy as np
 
+from hiprl.ontology import EQA, Vocabulary
 from hiprl.sim.house_layout import HouseLayout, HouseObjectState, load_house
 from hiprl.sim.house_model import build_house_model
 from hiprl.sim.kitchen import DEFAULT_HEIGHT, DEFAULT_WIDTH, KitchenSimulator, box_distance
@@ -30,13 +34,17 @@ from hiprl.sim.types import CAMERA_HEIGHT, AgentPose, Observation, SceneMetadata
 
 
 class HouseSimulator(KitchenSimulator):
-    def __init__(self, house: str | HouseLayout = "house-train-0", width: int = DEFAULT_WIDTH,
+    #: The classes its houses are labelled in: EQA's furniture and doorways.
+    vocabulary: Vocabulary = EQA
+
+    def __init__(self, scene: str | HouseLayout = "house-train-0", width: int = DEFAULT_WIDTH,
                  height: int = DEFAULT_HEIGHT, modalities: Sequence[str] = ("depth", "segmentation"),
                  seg_backend: str = "gl"):
-        layout = house if isinstance(house, HouseLayout) else load_house(house)
+        """`scene`: a house's name (house-train-0..647, house-unseen-0..67) or its layout."""
+        layout = scene if isinstance(scene, HouseLayout) else load_house(scene)
         self._configure(width, height, modalities, seg_backend)
         self.appearance = "house"  # each room's own floor and walls, each object its colour
-        self._load(layout, build_house_model(layout), layout.objects)
+        self._load(layout, build_house_model(layout), layout.receptacles)
         self._instance_ids = ("",) + tuple(self._receptacles)  # fixed: a house spawns no small objects
         mujoco.mj_kinematics(self.model, self.data)
 
@@ -46,7 +54,8 @@ class HouseSimulator(KitchenSimulator):
         return self._enter(self._episode_start(seed, pose), modalities)
 
     def metadata(self) -> SceneMetadata:
-        """The true house: every object with its class, colour, room and visibility from the current view."""
+        """The true house: every object (not the door frames) with its class, colour, room and
+        visibility from the current view."""
         in_reach, _ = self._visibility()
         eye = np.array([self._pose.x, CAMERA_HEIGHT, self._pose.z])
         states = []

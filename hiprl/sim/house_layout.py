@@ -1,4 +1,4 @@
-"""Multi-room houses for EQA as pure data: rooms, doorways, large objects, reachable floor.
+"""Multi-room houses for EQA as pure data: rooms, doorways, large objects, reachable floor, receptacles.
 
 EQA V1 ran in SUNCG houses, which are no longer distributed, so houses are generated here,
 each a function of its split and index alone (house n of a split is always the same house):
@@ -28,6 +28,16 @@ named `house-<split>-<index>` (e.g. "house-train-12"), its `scene`.
   such place after PLACEMENT_TRIES candidates is left out.
 - Reachable floor: the cells inside the rooms and in the doorways, except those within
   FLOOR_CLEARANCE of an object's footprint (as in the kitchens), so objects never overlap it.
+- Door frames: each doorway is framed (two jambs and a lintel, `door_frame_parts`) so that it is
+  a thing an agent can see and name ("doorway|k", k from 1 in `doorways` order), as EQA's
+  planner goal looks through doorways. The frame stands out of the wall into both rooms, inside
+  the floor kept clear before every doorway, and off every reachable cell.
+- Receptacles: the planning agent treats every landmark as a non-openable receptacle, so
+  `receptacles` lists the objects (in `objects` order) and then the door frames, each with the
+  pose to look at it from (`opening_pose`): an object's is one of its viewing poses (the view
+  rule below), level if any is (most objects are low enough to be seen only looking down), and
+  of those the nearest its front; a doorway's is the middle cell of its opening, level, facing
+  into rooms[1].
 
 Distances count AI2-THOR actions (MoveAhead 0.25 m, 90 degree turns, 30 degree LookUp/LookDown)
 from a pose to the nearest pose that sees an object: from a reachable cell of its room within
@@ -49,7 +59,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hiprl.sim.layout import DIRECTIONS, RoomLayout, connected_components
+from hiprl.ontology import DOORWAY
+from hiprl.sim.layout import DIRECTIONS, ReceptacleSpec, RoomLayout, connected_components
 from hiprl.sim.types import CAMERA_HEIGHT, FIELD_OF_VIEW, GRID_SIZE, HORIZONS, AgentPose, ObjectState
 
 TRAIN_HOUSES = 648  # EQA V1's training houses
@@ -75,6 +86,9 @@ HOUSE_ASPECT = (0.7, 1.4)  # width / depth of the house's rectangle
 WALL_THICKNESS = 0.1
 DOOR_WIDTH = 1.0  # the opening; the 3 grid cells inside it are reachable
 DOOR_HEIGHT = 2.1
+DOOR_FRAME_WIDTH = 0.1  # metres: each jamb and the lintel, centred on the opening's edge
+DOOR_FRAME_PROUD = 0.02  # metres the frame stands out of the wall on either side, to be seen from both rooms
+DOOR_FRAME_RGB = (0.3, 0.18, 0.1)  # dark wood, unlike any wall
 DOOR_MARGIN = 3  # grid cells: a doorway's centre keeps this far from the ends of the shared wall
 DOOR_APPROACH = 0.9  # metres before a doorway, on both sides, kept clear of objects
 EXTRA_DOOR_PROBABILITY = 0.25
@@ -176,10 +190,10 @@ class Room:
         """The bounds in grid cells; the room's own cells lie strictly inside them."""
         return tuple(round(v / GRID_SIZE) for v in self.bounds)  # type: ignore[return-value]
 
-    def contains(self, x: float, z: float) -> bool:
-        """Whether a floor point lies strictly inside the room's walls."""
+    def contains(self, x: float | np.ndarray, z: float | np.ndarray) -> bool | np.ndarray:
+        """Whether a floor point lies strictly inside the room's walls (for coordinate arrays, per point)."""
         x0, z0, x1, z1 = self.bounds
-        return x0 < x < x1 and z0 < z < z1
+        return (x0 < x) & (x < x1) & (z0 < z) & (z < z1)
 
 
 @dataclass(frozen=True)
@@ -222,7 +236,8 @@ class HouseObjectState(ObjectState):
 @dataclass(frozen=True, eq=False)
 class HouseLayout(RoomLayout):
     """A house as a layout: its reachable floor (`floor`, `cells`) and outer walls (`bounds`) as a
-    room's, no receptacles, and its rooms, doorways and large objects."""
+    room's, its objects and then its door frames as receptacles, and its rooms, doorways and large
+    objects."""
 
     split: str = "train"
     index: int = 0
@@ -288,6 +303,33 @@ def generate_house(index: int, split: str = "train") -> HouseLayout:
     return _generate(split, index)
 
 
+def doorway_id(number: int) -> str:
+    """The instance id of a doorway's frame, `number` counting `doorways` from 1."""
+    return f"{DOORWAY}|{number}"
+
+
+def door_frame_parts(doorway: Doorway) -> tuple[tuple[tuple[float, ...], tuple[float, ...]], ...]:
+    """The frame's jambs and lintel as boxes (lo, hi), world frame: DOOR_FRAME_WIDTH wide, centred on
+    the opening's edges (so clear of its reachable cells by FLOOR_CLEARANCE), DOOR_FRAME_PROUD out
+    of the wall on either side."""
+    x, z = doorway.center
+    edge, half = DOOR_WIDTH / 2, DOOR_FRAME_WIDTH / 2
+    across = WALL_THICKNESS / 2 + DOOR_FRAME_PROUD
+    springing = DOOR_HEIGHT - half  # where the jambs end and the lintel starts
+    # (start, end along the wall from the centre, bottom, top)
+    spans = ((-edge - half, -edge + half, 0.0, springing), (edge - half, edge + half, 0.0, springing),
+             (-edge - half, edge + half, springing, DOOR_HEIGHT + half))
+    along_x = doorway.heading in (0, 180)  # walked through along z: a wall of constant z
+    parts = []
+    for start, end, bottom, top in spans:
+        if along_x:
+            lo, hi = (x + start, bottom, z - across), (x + end, top, z + across)
+        else:
+            lo, hi = (x - across, bottom, z + start), (x + across, top, z + end)
+        parts.append((_rounded(lo), _rounded(hi)))
+    return tuple(parts)
+
+
 def _checked(split: str, index: int) -> tuple[str, int]:
     if split not in HOUSE_SPLITS:
         raise ValueError(f"unknown house split {split!r}; choose one of {', '.join(HOUSE_SPLITS)}")
@@ -327,9 +369,41 @@ def _generate(split: str, index: int) -> HouseLayout:
     for room in rooms:
         furnisher.furnish(rng, room)
     floor = np.array(sorted(furnisher.reachable), dtype=np.float64) * GRID_SIZE
-    return HouseLayout(house_name(split, index), floor, (), (0.0, 0.0, width * GRID_SIZE, depth * GRID_SIZE),
+    receptacles = _receptacles(floor, rooms, doorways, furnisher.objects)
+    return HouseLayout(house_name(split, index), floor, receptacles,
+                       (0.0, 0.0, width * GRID_SIZE, depth * GRID_SIZE),
                        tuple(sorted({o.object_type for o in furnisher.objects})), split, index, tuple(rooms),
                        tuple(doorways), tuple(furnisher.objects))
+
+
+def _receptacles(floor: np.ndarray, rooms: list[Room], doorways: list[Doorway],
+                 objects: list[HouseObject]) -> tuple[ReceptacleSpec, ...]:
+    """Every object, then every doorway's frame, as a non-openable receptacle holding nothing."""
+    rooms_by_id = {room.room_id: room for room in rooms}
+    specs = [ReceptacleSpec(obj.object_id, obj.object_type, obj.object_type, obj.center, obj.size, False,
+                            _looking_pose(floor, rooms_by_id[obj.room], obj), 0, obj.facing)
+             for obj in objects]
+    for number, doorway in enumerate(doorways, start=1):
+        parts = np.array(door_frame_parts(doorway))  # (part, lo | hi, axis)
+        lo, hi = parts[:, 0].min(axis=0), parts[:, 1].max(axis=0)
+        x, z = doorway.cells[len(doorway.cells) // 2]
+        pose = AgentPose(x * GRID_SIZE, z * GRID_SIZE, doorway.heading, 0)
+        specs.append(ReceptacleSpec(doorway_id(number), DOORWAY, DOORWAY, _rounded((lo + hi) / 2),
+                                    _rounded(hi - lo), False, pose, 0, doorway.heading))
+    return tuple(specs)
+
+
+def _looking_pose(floor: np.ndarray, room: Room, obj: HouseObject) -> AgentPose:
+    """The pose that sees the object with the least tilt, then nearest the middle of its front
+    (then first in `floor`, rotation and horizon order)."""
+    cells, rotations, horizons = np.nonzero(_seeing(floor, room, obj))
+    dx, dz = DIRECTIONS[obj.facing]
+    front = np.array([obj.center[0] + dx * obj.size[0] / 2, obj.center[2] + dz * obj.size[2] / 2])
+    distance = np.round(np.hypot(*(floor[cells] - front).T), 6)  # equal for cells mirrored about the front
+    tilt = np.abs(np.array(HORIZONS)[horizons])
+    best = np.lexsort((distance, tilt))[0]  # a stable sort: ties stay in np.nonzero's order
+    return AgentPose(float(floor[cells[best], 0]), float(floor[cells[best], 1]), _ROTATIONS[rotations[best]],
+                     HORIZONS[horizons[best]])
 
 
 def _room_types(rng: np.random.Generator, count: int) -> list[str]:
@@ -595,6 +669,15 @@ def _view_axes() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 _FORWARD, _UP, _RIGHT = _view_axes()
 
 
+def _seeing(floor: np.ndarray, room: Room, obj: HouseObject) -> np.ndarray:
+    """(cells, rotations, horizons): whether each pose on the reachable floor (cells, 2) sees the
+    object; only those in its room can, its walls hiding it from the rest."""
+    in_room = room.contains(floor[:, 0], floor[:, 1])
+    seen = np.zeros((len(floor), len(_ROTATIONS), len(HORIZONS)), dtype=bool)
+    seen[in_room] = _sees(floor[in_room], obj)
+    return seen
+
+
 def _sees(points: np.ndarray, obj: HouseObject) -> np.ndarray:
     """(N, rotations, horizons): whether an agent at each floor point (N, 2), turned and tilted
     so, sees the object: within VIEW_DISTANCE of its footprint, its centre in view."""
@@ -613,12 +696,9 @@ def _distance_table(layout: HouseLayout, object_id: str) -> np.ndarray:
     """(cells, rotations, horizons) actions from each reachable pose to one that sees the object
     (-1: none does), by breadth-first search backwards from the poses that see it."""
     obj = layout.object(object_id)
-    room = layout.room(obj.room)
     index = layout.cell_index
     distance = np.full((len(layout.floor), len(_ROTATIONS), len(HORIZONS)), -1, dtype=np.int32)
-    in_room = np.array([room.contains(x, z) for x, z in layout.floor])
-    sees = np.zeros(distance.shape, dtype=bool)
-    sees[in_room] = _sees(layout.floor[in_room], obj)
+    sees = _seeing(layout.floor, layout.room(obj.room), obj)
     frontier = deque(zip(*np.nonzero(sees)))
     distance[sees] = 0
     cells = list(index)

@@ -4,6 +4,8 @@ Frames and settings are the kitchens' (hiprl.sim.model: THOR (x, y, z) at MuJoCo
 no shadows, coarse tessellation, nothing collides). Each room has its own floor and walls in its
 own colours: a wall between two rooms is two slabs, half WALL_THICKNESS each, one facing either
 room, cut open at the doorways (with a lintel above DOOR_HEIGHT). One ceiling covers the house.
+Each doorway is framed in dark wood (hiprl.sim.house_layout.door_frame_parts), standing out of
+the wall into both rooms, so that the agent sees a doorway as a thing, not a mere hole.
 
 Every large object is a body `h<i>` (i: its index in the layout's objects, from 1, which is also
 its instance index for segmentation) built from SHAPES: parts given as fractions of the object's
@@ -11,8 +13,10 @@ box in its own frame (lateral, depth from the back to the front, height), so a p
 the object's drawn size and the layout's box bounds the whole object. A part is drawn in the
 object's colour ("body"), a darker shade of it ("shade": seams, screens, cushions) or a fixed
 accent (ACCENT_RGB: mattress, keys, handles, wheels, foliage), so the body colour is the one a
-question about the object's colour means. The result is a hiprl.sim.model.RoomModel whose
-receptacle instances are the objects and which has no mechanisms and no small-object pool.
+question about the object's colour means. Each door frame is a body `d<k>` (k: the doorway's
+number in its id, "doorway|k"). The result is a hiprl.sim.model.RoomModel whose receptacle
+instances are the layout's receptacles, in order (the objects, then the door frames), and which
+has no mechanisms and no small-object pool.
 """
 
 from __future__ import annotations
@@ -26,6 +30,7 @@ from dm_control import mjcf
 from hiprl.sim.appearance import RoomAppearance, Surface
 from hiprl.sim.house_layout import (
     COLOUR_RGB,
+    DOOR_FRAME_RGB,
     DOOR_HEIGHT,
     DOOR_WIDTH,
     WALL_THICKNESS,
@@ -33,6 +38,7 @@ from hiprl.sim.house_layout import (
     HouseLayout,
     HouseObject,
     Room,
+    door_frame_parts,
 )
 from hiprl.sim.model import (
     UNIFORM_APPEARANCE,
@@ -145,13 +151,14 @@ def build_house_model(layout: HouseLayout) -> RoomModel:
         box_geom(world, (rx0, -0.1, rz0), (rx1, 0.0, rz1), finishes[f"floor{k}"])
         doors = [d for d in layout.doorways if room.room_id in d.rooms]
         _walls(world, room, doors, finishes[f"wall{k}"])
-    for index, obj in enumerate(layout.objects, start=1):
-        _object(world, f"h{index}", obj)
+    # in the order of layout.receptacles, whose instance indices they are
+    bodies = [_object(world, f"h{index}", obj) for index, obj in enumerate(layout.objects, start=1)]
+    bodies += [_door_frame(world, f"d{number}", door) for number, door in enumerate(layout.doorways, start=1)]
     model = mujoco.MjModel.from_xml_string(root.to_xml_string(), root.get_assets())
-    instances = {obj.object_id: index for index, obj in enumerate(layout.objects, start=1)}
+    instances = {spec.object_id: index for index, spec in enumerate(layout.receptacles, start=1)}
     body_instance = np.zeros(model.nbody, dtype=np.int32)
-    for index in instances.values():
-        body_instance[model.body(f"h{index}").id] = index
+    for index, body in enumerate(bodies, start=1):
+        body_instance[model.body(body.name).id] = index
     return RoomModel(model, instances, {}, {}, {}, body_instance[model.geom_bodyid], {})
 
 
@@ -189,7 +196,14 @@ def _walls(world, room: Room, doors: list[Doorway], finish: dict) -> None:
                 box_geom(world, lo, hi, finish)
 
 
-def _object(world, body_name: str, obj: HouseObject) -> None:
+def _door_frame(world, body_name: str, doorway: Doorway):
+    body = world.add("body", name=body_name)
+    for lo, hi in door_frame_parts(doorway):
+        box_geom(body, lo, hi, {"rgba": DOOR_FRAME_RGB + (1.0,)})
+    return body
+
+
+def _object(world, body_name: str, obj: HouseObject):
     sx, sy, sz = obj.size
     lateral, depth = (sz, sx) if obj.facing in (90, 270) else (sx, sz)
     extent = np.array([lateral, depth, sy])
@@ -215,3 +229,4 @@ def _object(world, body_name: str, obj: HouseObject) -> None:
                      euler=(0, math.pi / 2, 0), rgba=rgba)
         else:
             body.add("geom", type="ellipsoid", pos=centre, size=half, rgba=rgba)
+    return body

@@ -49,7 +49,7 @@ from typing import Self
 import mujoco
 import numpy as np
 
-from hiprl.ontology import can_contain
+from hiprl.ontology import IQUAD, Vocabulary, can_contain
 from hiprl.sim.appearance import APPEARANCES, object_tint, room_appearance
 from hiprl.sim.layout import DIRECTIONS, RoomLayout, load_layout
 from hiprl.sim.model import MAX_RESOLUTION, PARKED, UNIFORM_APPEARANCE, RoomModel, build_room_model, to_mj
@@ -85,6 +85,9 @@ class _SmallObject:
 
 
 class KitchenSimulator:
+    #: The classes its scenes are labelled in (ids name AI2-THOR classes, mapped onto IQUAD's).
+    vocabulary: Vocabulary = IQUAD
+
     def __init__(self, scene: str = "FloorPlan1", width: int = DEFAULT_WIDTH, height: int = DEFAULT_HEIGHT,
                  modalities: Sequence[str] = ("depth", "segmentation"), seg_backend: str = "gl",
                  appearance: str = "varied"):

@@ -10,8 +10,8 @@ writes into DIR (default outputs/show/<room>-<seed>):
 - map.png: the room from above: reachable floor cells, receptacles (by class; upper
   cabinets hatched lighter), small objects (dots) and the agent (triangle).
 For a house (hiprl.sim.house_layout), start.png and map.png: its rooms in their floor colours
-and named, walls with their doorways, reachable cells, every object in its colour and named
-(a dark edge on its front), and the agent.
+and named, walls with their doorways (and their door frames' jambs), reachable cells, every
+object in its colour and named (a dark edge on its front), and the agent.
 """
 
 from __future__ import annotations
@@ -23,7 +23,15 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, ImageDraw
 
-from hiprl.sim.house_layout import COLOUR_RGB, WALL_THICKNESS, HouseLayout, is_house_name, load_house
+from hiprl.sim.house_layout import (
+    COLOUR_RGB,
+    DOOR_FRAME_RGB,
+    WALL_THICKNESS,
+    HouseLayout,
+    door_frame_parts,
+    is_house_name,
+    load_house,
+)
 from hiprl.sim.layout import DIRECTIONS, SCENES, RoomLayout, load_layout
 from hiprl.sim.model import COLOURS, OBJECT_COLOURS
 from hiprl.sim.types import GRID_SIZE, Action, AgentPose, Observation, SceneMetadata
@@ -96,6 +104,9 @@ def house_map(layout: HouseLayout, metadata: SceneMetadata | None = None) -> Ima
         a = px(x - along[0] * 0.5 - along[1] * half, z - along[1] * 0.5 - along[0] * half)
         b = px(x + along[0] * 0.5 + along[1] * half, z + along[1] * 0.5 + along[0] * half)
         draw.rectangle([min(a[0], b[0]), min(a[1], b[1]), max(a[0], b[0]), max(a[1], b[1])], fill=_rgb(room.floor_rgb))
+        for lo, hi in door_frame_parts(door):
+            if lo[1] == 0.0:  # a jamb; the lintel passes over the opening
+                draw.rectangle([px(lo[0], hi[2]), px(hi[0], lo[2])], fill=_rgb(DOOR_FRAME_RGB))
     dot = 2
     for x, z in layout.floor:
         cx, cz = px(x, z)

@@ -132,6 +132,11 @@ class EQAEpisode:
     relation: str | None
     answer: str  # one of ANSWER_VOCABULARY
 
+    @property
+    def scene(self) -> str:
+        """The house, by the name every task's episodes give their scene."""
+        return self.house
+
     @cached_property
     def start_pose(self) -> AgentPose:
         """A horizon-0 pose exactly EQA_START_ACTIONS actions from seeing the subject."""

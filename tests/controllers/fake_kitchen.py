@@ -7,9 +7,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 
+from hiprl.ontology import IQUAD, Vocabulary
 from hiprl.perception.geometry import camera_axes, project
 from hiprl.sim.layout import load_layout
 from hiprl.sim.types import (
@@ -29,6 +31,7 @@ OBJECT_SIZE = 0.1
 
 @dataclass
 class FakeKitchen:
+    vocabulary: ClassVar[Vocabulary] = IQUAD
     scene: str
     contents: dict[str, str] = field(default_factory=dict)  # small object id -> receptacle id
     start: AgentPose | None = None

@@ -37,3 +37,31 @@ def test_contains_looks_at_the_container_class():
 
 def test_vsp_has_no_answer():
     assert answer(knowledge_with(["Cabinet"]), Goal("vsp", "Mug", "Sink")) is None
+
+
+def house_knowledge(*furniture: tuple[str, tuple[float, float]]):
+    """Knowledge of a house: each piece of furniture a 0.5 m box at (x, z) on the floor."""
+    knowledge = KnowledgeState(GridFrame.around(np.array([[0.0, 0.0], [8.0, 8.0]])))
+    detections = knowledge.claim_detections()
+    for cls, (x, z) in furniture:
+        detections.add_receptacle(cls, Box3D((x, 0.0, z), (x + 0.5, 0.8, z + 0.5)), 1.0, None, False, None)
+    return knowledge.view
+
+
+def test_eqa_relate_names_the_nearest_furniture_not_a_doorway():
+    view = house_knowledge(("sofa", (2.0, 2.0)), ("doorway", (2.6, 2.0)), ("table", (2.8, 2.0)),
+                           ("plant", (5.0, 5.0)))
+    assert answer(view, Goal("eqa", "sofa", asks="relate")) == "table"
+
+
+def test_eqa_location_is_the_room_type_its_neighbours_point_to():
+    bedroom = house_knowledge(("television", (2.0, 2.0)), ("bed", (3.0, 2.0)), ("wardrobe_cabinet", (2.0, 3.5)))
+    living_room = house_knowledge(("television", (2.0, 2.0)), ("sofa", (3.0, 2.0)), ("fireplace", (2.0, 3.5)))
+    assert answer(bedroom, Goal("eqa", "television", asks="location")) == "bedroom"
+    assert answer(living_room, Goal("eqa", "television", asks="location")) == "living room"
+
+
+def test_eqa_without_the_subject_gives_no_answer():
+    view = house_knowledge(("table", (2.0, 2.0)))
+    assert answer(view, Goal("eqa", "sofa", asks="color")) is None
+    assert answer(view, Goal("eqa", "sofa", asks="location")) is None

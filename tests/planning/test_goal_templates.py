@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 from conftest import goal_holds
 
+from hiprl.ontology import EQA
 from hiprl.planning import (
     GoalTemplate,
     ObjectState,
@@ -46,8 +47,8 @@ def holds(domain_text, tmp_path, goal, state, **bindings) -> bool:
     return goal_holds(domain_text, write_problem(state, goal, **bindings), tmp_path)
 
 
-def test_the_four_templates_ship():
-    assert set(available_goals()) >= {"iqa_existence", "iqa_counting", "iqa_contains", "vsp"}
+def test_the_five_templates_ship():
+    assert set(available_goals()) >= {"iqa_existence", "iqa_counting", "iqa_contains", "vsp", "eqa"}
     for name in ("iqa_existence", "iqa_counting"):
         assert load_goal(name).placeholders == {"object_type"}
     for name in ("iqa_contains", "vsp"):
@@ -138,3 +139,37 @@ def test_bindings_are_checked():
 def test_render_substitutes_the_class_constant():
     text = GoalTemplate.from_text("(:goal (objectType o1 {object_type}))").render(object_type="Mug")
     assert text == "(:goal (objectType o1 mugtype))"
+
+
+def house(*, sofa=None, doorways=()) -> PlanningState:
+    """A house's landmarks: a table, maybe a sofa (its flags), and doorways (their flags)."""
+    receptacles = [ReceptacleState("table|1", "table", "by_table", checked=True)]
+    if sofa is not None:
+        receptacles.append(ReceptacleState("sofa|1", "sofa", "by_sofa", checked="checked" in sofa))
+    receptacles += [ReceptacleState(f"doorway|{i}", "doorway", f"by_door{i}", checked="checked" in flags)
+                    for i, flags in enumerate(doorways, start=1)]
+    locations = ("here", "by_table", "by_sofa", *(f"by_door{i}" for i in range(1, len(doorways) + 1)))
+    locations = tuple(loc for loc in locations if loc != "by_sofa" or sofa is not None)
+    distances = {(a, b): 2 + i + j for i, a in enumerate(locations) for j, b in enumerate(locations) if i < j}
+    return PlanningState("here", locations, distances, tuple(receptacles))
+
+
+def test_eqa_looks_at_the_subject_or_through_every_doorway_seen(domain_text, tmp_path):
+    goal, bind = load_goal("eqa"), {"vocabulary": EQA, "subject_type": "sofa"}
+    assert goal.placeholders == {"subject_type"}
+    assert holds(domain_text, tmp_path, goal, house(sofa=("checked",), doorways=((),)), **bind)
+    assert not holds(domain_text, tmp_path, goal, house(sofa=(), doorways=((),)), **bind)
+    # A subject known: looking through the doorways no longer does ("if it knows where it is").
+    assert not holds(domain_text, tmp_path, goal, house(sofa=(), doorways=(("checked",),)), **bind)
+    # The subject not found: done only once every doorway seen was looked through.
+    assert not holds(domain_text, tmp_path, goal, house(doorways=(("checked",), ())), **bind)
+    assert holds(domain_text, tmp_path, goal, house(doorways=(("checked",), ("checked",))), **bind)
+
+
+def test_eqa_classes_are_typed_in_eqas_vocabulary():
+    text = write_problem(house(sofa=()), "eqa", vocabulary=EQA, subject_type="sofa")
+    assert "sofatype" in text and "doorwaytype" in text and "mugtype" not in text
+    with pytest.raises(ValueError, match="is not a receptacle class of IQUAD"):
+        write_problem(house(sofa=()), "eqa", subject_type="Fridge")  # IQUAD's vocabulary: no sofa
+    with pytest.raises(ValueError, match="subject_type='Mug' is not one of"):
+        write_problem(house(sofa=()), "eqa", vocabulary=EQA, subject_type="Mug")

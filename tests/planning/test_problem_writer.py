@@ -77,7 +77,7 @@ def test_missing_distance_is_one_clear_error():
         (dict(held=None), "object 'Mug|1' is in no receptacle but the agent does not hold it"),
         (
             dict(receptacles=(ReceptacleState("X|1", "Cupboard", "a"),)),
-            "class 'Cupboard' is not an IQUAD class",
+            "class 'Cupboard' is not a receptacle class of IQUAD",
         ),
     ],
 )

@@ -70,3 +70,16 @@ def test_a_scripted_controller_typo_fails_before_running() -> None:
         check_command_line(["controller=scripted", "controller.rounds=two"])
     with pytest.raises(HiprlError, match="controller.round"):
         check_command_line(["controller=scripted", "controller.round=2"])
+
+
+def test_eqa_brings_its_houses(tmp_path) -> None:
+    result = run_hiprl("--cfg", "job", "task=eqa", "controller=planner_only")
+    assert result.returncode == 0, result.stderr
+    assert "_target_: hiprl.sim.house.HouseSimulator" in result.stdout
+    assert "_target_: hiprl.tasks.task.EQATask" in result.stdout
+    check_command_line(["task=eqa", "controller=planner_only"])
+    for overrides, names in ((["controller=planner_only", "task.question_type=where"], "task.question_type"),
+                             ([], "no Meta-Controller for task 'eqa'")):
+        result = run_hiprl("task=eqa", *overrides, "hydra.run.dir=" + str(tmp_path / "run"))
+        lines = result.stderr.strip().splitlines()
+        assert result.returncode == 2 and len(lines) == 1 and names in lines[0], result.stderr

@@ -1,7 +1,9 @@
-"""The generated houses: pure data, seeded; rooms, doorways, objects, reachable floor, distances."""
+"""The generated houses: pure data, seeded; rooms, doorways, objects, reachable floor, distances,
+door frames and receptacles."""
 
 from __future__ import annotations
 
+import hashlib
 from collections import deque
 
 import numpy as np
@@ -11,6 +13,8 @@ from hiprl.sim import house_layout
 from hiprl.sim.house_layout import (
     CLASS_COLOURS,
     COLOURS,
+    DOOR_FRAME_WIDTH,
+    DOOR_WIDTH,
     EQA_START_ACTIONS,
     FLOOR_CLEARANCE,
     HOUSE_SPLITS,
@@ -19,6 +23,8 @@ from hiprl.sim.house_layout import (
     OBJECT_CLASSES,
     ROOM_FURNITURE,
     ROOM_TYPES,
+    WALL_THICKNESS,
+    door_frame_parts,
     generate_house,
     load_house,
     path_length,
@@ -26,9 +32,17 @@ from hiprl.sim.house_layout import (
     viewing_poses,
 )
 from hiprl.sim.layout import DIRECTIONS, connected_components  # the kitchens' own flood fill
-from hiprl.sim.types import GRID_SIZE, HORIZONS, AgentPose
+from hiprl.sim.types import CAMERA_HEIGHT, GRID_SIZE, HORIZONS, AgentPose
 
 SAMPLE = range(30)  # the first 30 training houses hold every room count from 2 to 8
+#: sha256 (first 16 hex digits) of the reprs of (objects, reachable cells, doorways, rooms) of a few
+#: houses, as generated before doorways were framed and receptacles listed, which changed neither
+BEFORE_FRAMES: dict[str, tuple[str, str, str, str]] = {
+    "house-train-0": ("8d36e3588af3d1da", "a46d0b5bc31d6dcd", "81e447a8f793dc65", "5c7a72f8ee6348f5"),
+    "house-train-7": ("3d3ce8ef5ddad9a9", "c02d487127435c9b", "c03ad2be0b6f508a", "f16b838eee28891e"),
+    "house-train-12": ("a1580f36900f91c8", "f5c41199864a30c0", "6c1066b7211e00e8", "8967bf9665aebbde"),
+    "house-unseen-3": ("f0bc00cf24cb6c8f", "334162827d083844", "7835387fd4c69927", "b851b5b992e134b9"),
+}
 
 
 @pytest.fixture(scope="module")
@@ -46,7 +60,8 @@ def test_same_index_same_house():
     fresh = house_layout._generate.__wrapped__("train", 7)  # not the cached one
     cached = generate_house(7)
     assert fresh is not cached
-    assert (fresh.rooms, fresh.doorways, fresh.objects) == (cached.rooms, cached.doorways, cached.objects)
+    assert (fresh.rooms, fresh.doorways, fresh.objects, fresh.receptacles) == (
+        cached.rooms, cached.doorways, cached.objects, cached.receptacles)
     assert np.array_equal(fresh.floor, cached.floor)
     assert generate_house(8).objects != cached.objects
 
@@ -159,3 +174,82 @@ def test_eqa_start_is_ten_actions_from_the_subject():
     assert _forward_distance(house, start, goals) == EQA_START_ACTIONS
     with pytest.raises(ValueError, match="reachable"):
         path_length(house, AgentPose(-5.0, -5.0, 0, 0), subject)
+
+
+def _digest(value) -> str:
+    return hashlib.sha256(repr(value).encode()).hexdigest()[:16]
+
+
+@pytest.mark.parametrize("name", sorted(BEFORE_FRAMES))
+def test_frames_and_receptacles_leave_the_houses_as_they_were(name):
+    house = load_house(name)
+    cells = np.round(house.floor / GRID_SIZE).astype(int).tolist()
+    assert tuple(map(_digest, (house.objects, cells, house.doorways, house.rooms))) == BEFORE_FRAMES[name]
+
+
+def test_door_frames_stand_off_the_reachable_floor_and_the_objects(houses):
+    half, edge = GRID_SIZE / 2, DOOR_WIDTH / 2
+    for house in houses:
+        cells = np.array(sorted(house.cells)) * GRID_SIZE
+        footprints = [(o.box_min[0], o.box_min[2], o.box_max[0], o.box_max[2]) for o in house.objects]
+        for door in house.doorways:
+            # the THOR axes of the frame's depth and of its width
+            across, along = (0, 2) if door.heading in (90, 270) else (2, 0)
+            line, centre = door.center if across == 0 else door.center[::-1]
+            parts = door_frame_parts(door)
+            assert len(parts) == 3  # two jambs, a lintel
+            for lo, hi in parts:
+                # no reachable cell's square, up to the agent's camera, reaches into the frame (the
+                # lintel passes overhead), nor does any object
+                into = ((cells[:, 0] - half < hi[0]) & (lo[0] < cells[:, 0] + half)
+                        & (cells[:, 1] - half < hi[2]) & (lo[2] < cells[:, 1] + half))
+                assert lo[1] > CAMERA_HEIGHT or not into.any(), (house.scene, door)
+                assert not any(_overlap((lo[0], lo[2], hi[0], hi[2]), f) for f in footprints), house.scene
+                # out of the wall into both rooms
+                assert lo[across] < line - WALL_THICKNESS / 2 and hi[across] > line + WALL_THICKNESS / 2
+            # the jambs stand on the opening's edges, FLOOR_CLEARANCE or more from its cells
+            jambs = sorted((lo[along] - centre, hi[along] - centre) for lo, hi in parts if lo[1] == 0.0)
+            width = DOOR_FRAME_WIDTH / 2
+            assert np.allclose(jambs, [(-edge - width, -edge + width), (edge - width, edge + width)])
+            widest = max(abs(cell[along // 2] * GRID_SIZE - centre) for cell in door.cells)
+            assert jambs[1][0] - widest >= FLOOR_CLEARANCE - 1e-9
+
+
+def _overlap(a, b) -> bool:
+    return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
+
+
+def test_receptacles_are_the_objects_then_the_door_frames(houses):
+    for house in houses:
+        specs = house.receptacles
+        doorways = [f"doorway|{k}" for k in range(1, len(house.doorways) + 1)]
+        assert [spec.object_id for spec in specs] == [obj.object_id for obj in house.objects] + doorways
+        for spec in specs:
+            assert not spec.openable and spec.capacity == 0 and spec.slots == () and not spec.placed
+            assert spec.opening_pose.cell in house.cells, (house.scene, spec.object_id)
+        for spec, obj in zip(specs, house.objects):
+            assert (spec.object_type, spec.iquad_type) == (obj.object_type, obj.object_type)
+            assert spec.facing == obj.facing
+            assert spec.box_min == pytest.approx(obj.box_min) and spec.box_max == pytest.approx(obj.box_max)
+            # seen from its pose by the view rule, level where any pose sees it level
+            pose = spec.opening_pose
+            room = house.room(obj.room)
+            assert room.contains(pose.x, pose.z)
+            in_room = house.floor[room.contains(house.floor[:, 0], house.floor[:, 1])]
+            rotation, horizon = pose.rotation // 90, HORIZONS.index(pose.horizon)
+            assert house_layout._sees(np.array([[pose.x, pose.z]]), obj)[0, rotation, horizon], spec.object_id
+            assert abs(pose.horizon) == min(abs(HORIZONS[h]) for h in np.nonzero(house_layout._sees(in_room, obj))[2])
+        for spec, door in zip(specs[len(house.objects):], house.doorways):
+            assert (spec.object_type, spec.iquad_type, spec.facing) == ("doorway", "doorway", door.heading)
+            parts = np.array(door_frame_parts(door))
+            assert spec.box_min == pytest.approx(parts[:, 0].min(axis=0))
+            assert spec.box_max == pytest.approx(parts[:, 1].max(axis=0))
+            x, z = door.cells[1]  # the middle one, looking into rooms[1]
+            assert spec.opening_pose == AgentPose(x * GRID_SIZE, z * GRID_SIZE, door.heading, 0)
+
+
+def test_an_objects_opening_pose_is_one_of_its_viewing_poses():
+    house = generate_house(3)
+    for spec in house.receptacles[:3]:
+        assert spec.opening_pose in viewing_poses(house, spec.object_id)
+        assert path_length(house, spec.opening_pose, spec.object_id) == 0

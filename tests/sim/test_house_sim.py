@@ -1,4 +1,5 @@
-"""The MuJoCo house simulator: builds and renders, AI2-THOR's rules, masks and metadata, determinism."""
+"""The MuJoCo house simulator: builds and renders, AI2-THOR's rules, masks and metadata, door
+frames and opening poses, determinism."""
 
 from __future__ import annotations
 
@@ -7,7 +8,13 @@ import pytest
 
 import hiprl  # noqa: F401  (MUJOCO_GL)
 from hiprl.sim.house import HouseSimulator
-from hiprl.sim.house_layout import HouseObjectState, generate_house, viewing_poses
+from hiprl.sim.house_layout import (
+    DOOR_FRAME_PROUD,
+    WALL_THICKNESS,
+    HouseObjectState,
+    generate_house,
+    viewing_poses,
+)
 from hiprl.sim.layout import DIRECTIONS
 from hiprl.sim.show import main as show
 from hiprl.sim.types import GRID_SIZE, Action, AgentPose
@@ -29,7 +36,10 @@ def sim():
 def test_reset_observes_the_asked_modalities(sim):
     observation = sim.reset(0)
     assert observation.rgb.shape == (SMALL, SMALL, 3) and observation.depth.shape == (SMALL, SMALL)
-    assert observation.instance_ids == ("",) + tuple(obj.object_id for obj in sim.layout.objects)
+    # the furniture, then the door frames: the layout's receptacles
+    doorways = tuple(f"doorway|{k}" for k in range(1, len(sim.layout.doorways) + 1))
+    assert observation.instance_ids == ("",) + tuple(obj.object_id for obj in sim.layout.objects) + doorways
+    assert observation.instance_ids[1:] == tuple(spec.object_id for spec in sim.layout.receptacles)
     assert observation.pose.cell in sim.layout.cells
     assert sim.reset(0, modalities=()).depth is None
 
@@ -55,6 +65,41 @@ def test_masks_and_metadata_agree(sim):
         visible = {state.object_id for state in sim.metadata().objects if state.visible}
         assert obj.object_id in in_mask, obj.object_id
         assert visible <= in_mask
+
+
+def test_every_object_is_seen_from_its_opening_pose(sim):
+    for index, spec in enumerate(sim.layout.receptacles[:len(sim.layout.objects)], start=1):
+        assert sim.teleport(spec.opening_pose)
+        assert (sim.observe(("segmentation",)).segmentation == index).sum() >= 4, spec.object_id
+
+
+def _before_the_doorway(door, steps: int, from_second_room: bool, horizon: int) -> AgentPose:
+    """The pose `steps` cells before a doorway's middle cell, facing through it."""
+    heading = (door.heading + 180) % 360 if from_second_room else door.heading
+    dx, dz = DIRECTIONS[heading]
+    x, z = door.cells[1]
+    return AgentPose((x - steps * dx) * GRID_SIZE, (z - steps * dz) * GRID_SIZE, heading, horizon)
+
+
+@pytest.mark.parametrize("seg_backend", ["gl", "raycast"])
+def test_door_frames_are_seen_from_both_rooms(sim, seg_backend):
+    with HouseSimulator(sim.layout, SMALL, SMALL, ("depth", "segmentation"), seg_backend) as house:
+        house.reset(0, modalities=())
+        for k, door in enumerate(house.layout.doorways, start=1):
+            index = house.observe(()).instance_ids.index(f"doorway|{k}")
+            for from_second_room in (False, True):
+                # two cells before it the frame is outside the level view; looking up, the agent sees its lintel
+                assert house.teleport(_before_the_doorway(door, 2, from_second_room, -30))
+                assert (house.observe().segmentation == index).sum() >= 4, (k, from_second_room)
+                # three cells before it, level, the jambs, which depth puts where they stand
+                if house.teleport(_before_the_doorway(door, 3, from_second_room, 0)):
+                    observation = house.observe()
+                    frame = observation.segmentation == index
+                    assert frame.sum() >= 4, (k, from_second_room)
+                    half_depth = WALL_THICKNESS / 2 + DOOR_FRAME_PROUD  # about the wall line, 3 cells ahead
+                    seen = observation.depth[frame]
+                    assert seen.min() >= 3 * GRID_SIZE - half_depth - 1e-3
+                    assert seen.max() <= 3 * GRID_SIZE + half_depth + 1e-3
 
 
 def test_the_agent_walks_through_a_doorway(sim):
@@ -87,12 +132,12 @@ def test_walls_and_objects_block(sim):
                                       round(obj.center[2] / GRID_SIZE) * GRID_SIZE, 0, 0))
 
 
-def test_large_objects_are_not_interactive(sim):
+def test_furniture_and_doorways_are_not_interactive(sim):
     sim.reset(0)
-    obj = sim.layout.objects[0].object_id
-    assert sim.step(Action("OpenObject", obj), ()).error == "not openable"
-    assert sim.step(Action("PickupObject", obj), ()).error == "not pickupable"
-    assert sim.step(Action("PutObject", obj), ()).error == "nothing held"
+    for obj in (sim.layout.objects[0].object_id, "doorway|1"):
+        assert sim.step(Action("OpenObject", obj), ()).error == "not openable"
+        assert sim.step(Action("PickupObject", obj), ()).error == "not pickupable"
+        assert sim.step(Action("PutObject", obj), ()).error == "nothing held"
     assert sim.step(Action("OpenObject", "sofa|99"), ()).error == "unknown object"
 
 

@@ -1,0 +1,65 @@
+"""The planning agents on EQA: the house's landmarks, the paper's goal, the rule-based Answerer."""
+
+from __future__ import annotations
+
+import pytest
+
+from hiprl.controllers import OracleAgent, PlannerOnlyAgent
+from hiprl.sim.house import HouseSimulator
+from hiprl.sim.house_layout import COLOURS
+from hiprl.tasks.eqa import eqa_episode
+from hiprl.tasks.task import EQATask
+
+TASK = EQATask()
+
+
+@pytest.fixture(scope="module")
+def house():
+    with HouseSimulator("house-unseen-1") as sim:
+        yield sim
+
+
+def test_planner_only_finds_what_is_next_to_the_subject(house):
+    episode = eqa_episode("house-unseen-1", "what is next to the sink in the bathroom?", seed=7)
+    outcome = PlannerOnlyAgent().run_episode(house, TASK, episode)
+    assert outcome.status == "goal_reached"
+    assert TASK.score(episode, outcome, house.metadata()).success, outcome.answer
+    # It went and looked at the sink: its record is checked.
+    assert any(k.receptacle_class == "sink" and k.status.checked for k in outcome.knowledge.receptacles())
+
+
+class PoseRecorder:
+    """A house simulator that keeps every pose the agent takes."""
+
+    def __init__(self, sim):
+        self.sim, self.poses = sim, []
+
+    def step(self, action, modalities=None):
+        result = self.sim.step(action, modalities)
+        self.poses.append(result.observation.pose)
+        return result
+
+    def __getattr__(self, name):
+        return getattr(self.sim, name)
+
+
+def test_looking_through_a_doorway_sees_both_rooms(house):
+    """A doorway walked to is checked, and the agent looks into the rooms on both sides of it."""
+    episode = eqa_episode("house-unseen-1", "what color is the shower?", seed=3)
+    recorder = PoseRecorder(house)
+    outcome = PlannerOnlyAgent().run_episode(recorder, TASK, episode)
+    checked = [k for k in outcome.knowledge.receptacles() if k.receptacle_class == "doorway" and k.status.checked]
+    assert checked, "the shower is behind a doorway from this start"
+    for doorway in checked:
+        pose = doorway.record.interaction_pose
+        headings = {p.rotation for p in recorder.poses if (p.x, p.z) == (pose.x, pose.z)}
+        assert {pose.rotation, (pose.rotation + 180) % 360} <= headings
+    for entry in outcome.trace:
+        assert all(a.startswith("(gotolocation") for a in entry["actions"])  # nothing in a house opens
+
+
+def test_the_oracle_names_a_colour_and_knows_the_way(house):
+    episode = eqa_episode("house-unseen-1", "what color is the shower?", seed=3)
+    oracle = OracleAgent().run_episode(house, TASK, episode)
+    assert oracle.status == "goal_reached" and oracle.answer in COLOURS
+    assert oracle.length <= episode.shortest_path_length + 8  # to its viewing pose, by the shortest way
