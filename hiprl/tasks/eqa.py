@@ -396,6 +396,7 @@ def eqa_episodes(split: str, count: int | None = None, seed: int = 0) -> list[EQ
     Deterministic in (split, seed); episode i is the same whatever `count` is.
     """
     code = _split_code(split)
+    split = tuple(HOUSE_SPLITS)[code]  # the plain name, also when given as the config's Split enum
     splits.check_seed(seed)
     chosen = _ordered_split(split, seed)
     total = splits.check_count(count, len(chosen), f"EQA split {split!r}")

@@ -1,11 +1,11 @@
 """The paper's metrics over evaluated episodes.
 
-- accuracy (IQA) or success (VSP): the fraction of successful episodes, mu;
+- accuracy (IQA, EQA) or success (VSP): the fraction of successful episodes, mu;
 - episode length: mean primitive actions p_i (every action counts);
 - SPL = mean_i S_i * l_i / max(p_i, l_i), l_i the path length of the planner
   with global information (an episode with l_i = p_i = 0 that succeeds scores 1);
-- SSPL = (mu - b) / (1 - b) * SPL, b the Language Only accuracy for IQA and 0
-  for VSP (an agent that cannot move never finishes a VSP task).
+- SSPL = (mu - b) / (1 - b) * SPL, b the Language Only accuracy for IQA and EQA
+  and 0 for VSP (an agent that cannot move never finishes a VSP task).
 """
 
 from __future__ import annotations
@@ -15,8 +15,8 @@ from dataclasses import asdict, dataclass
 
 from hiprl.tasks.iqa import Answer
 
-TASKS: tuple[str, ...] = ("iqa", "vsp")
-SUCCESS_KEY: dict[str, str] = {"iqa": "accuracy", "vsp": "success"}
+TASKS: tuple[str, ...] = ("iqa", "vsp", "eqa")
+SUCCESS_KEY: dict[str, str] = {"iqa": "accuracy", "vsp": "success", "eqa": "accuracy"}
 
 
 @dataclass(frozen=True)
@@ -25,9 +25,9 @@ class EpisodeRecord:
 
     scene: str
     seed: int
-    text: str  # the question (IQA) or the task (VSP)
-    answer: Answer | None  # the answer given (IQA; None if none was given or for VSP)
-    truth: Answer | None  # the true answer (IQA; None for VSP)
+    text: str  # the question (IQA, EQA) or the task (VSP)
+    answer: Answer | str | None  # the answer given (IQA, EQA; None if none was given or for VSP)
+    truth: Answer | str | None  # the true answer (IQA, EQA; None for VSP)
     success: bool
     length: int  # primitive actions taken, p_i
     shortest_path_length: float | None  # l_i from the planner with global information; None: unknown
@@ -79,7 +79,7 @@ def _baseline(task: str, baseline_accuracy: float | None) -> float:
             raise ValueError(f"VSP's SSPL baseline is 0 (no task is done without moving), got {baseline_accuracy}")
         return 0.0
     if baseline_accuracy is None:
-        raise ValueError("IQA's SSPL needs the Language Only accuracy as baseline_accuracy")
+        raise ValueError(f"{task.upper()}'s SSPL needs the Language Only accuracy as baseline_accuracy")
     if not 0 <= baseline_accuracy <= 1:
         raise ValueError(f"baseline accuracy must be in [0, 1], got {baseline_accuracy}")
     return float(baseline_accuracy)

@@ -175,3 +175,11 @@ def test_same_seed_same_episodes(unseen_episodes):
     assert eqa_episodes("unseen", count=50, seed=1) != unseen_episodes[:50]
     first = unseen_episodes[0]
     assert first.start_pose.horizon in HORIZONS and first.shortest_path_length == EQA_START_ACTIONS
+
+
+@pytest.mark.slow
+def test_the_configs_split_names_the_same_episodes(unseen_episodes):
+    """The app passes its Split enum: the episodes and their houses' names are the plain split's."""
+    from hiprl.config import Split
+
+    assert eqa_episodes(Split.unseen, count=20) == unseen_episodes[:20]

@@ -51,11 +51,17 @@ def test_empty_and_unknown_shortest_paths_give_none():
 
 @pytest.mark.parametrize(
     ("task", "baseline", "message"),
-    [("eqa", None, "unknown task"), ("iqa", None, "Language Only"), ("iqa", 1.5, r"\[0, 1\]"), ("vsp", 0.3, "VSP")],
+    [("objectnav", None, "unknown task"), ("iqa", None, "Language Only"), ("eqa", None, "EQA's SSPL"),
+     ("iqa", 1.5, r"\[0, 1\]"), ("vsp", 0.3, "VSP")],
 )
 def test_bad_arguments_are_one_line_errors(task, baseline, message):
     with pytest.raises(ValueError, match=message):
         summarize([record(True, 1, 1)], task, baseline_accuracy=baseline)
+
+
+def test_eqa_is_scored_as_question_answering():
+    summary = summarize([record(True, 10, 10), record(False, 20, 10)], "eqa", baseline_accuracy=0.25)
+    assert summary["accuracy"] == 0.5 and summary["sspl"] == pytest.approx((0.5 - 0.25) / 0.75 * 0.5)
 
 
 def test_negative_lengths_are_rejected():
