@@ -4,8 +4,9 @@ IQA. existence: some object of the class is known; counting: how many are known
 (IQUAD's answers go up to 3); contains: some object of the class is known to
 be in a receptacle of the container class. VSP has no answer.
 
-EQA, about the question's subject (the record of its class the agent looked at, else
-the first seen):
+EQA, about the question's subject: among the records of its class, one whose
+surroundings say it stands in a room of the type the question names (where it names
+one), then one the agent looked at, then the first seen:
 - color, color_room: the colour namer's name for the colour feature of the subject's
   pixels (hiprl.perception.colour), from the view that showed the most of it;
 - relate ("what is next to the sofa?"): the class of the known piece of furniture
@@ -55,7 +56,11 @@ def eqa_answer(view: KnowledgeView, goal: Goal) -> str | None:
     candidates = [k for k in furniture if k.receptacle_class == goal.object_class]
     if not candidates:
         return None
-    subject = next((k for k in candidates if k.status.checked), candidates[0])
+    def preference(known: KnownReceptacle) -> tuple[bool, bool]:
+        in_named_room = goal.room is None or _room_of(known, furniture) == goal.room
+        return not in_named_room, not known.status.checked
+
+    subject = min(candidates, key=preference)  # ties: the first seen
     others = [k for k in furniture if k.record_id != subject.record_id]
     if goal.asks in ("color", "color_room"):
         colour = subject.record.colour
@@ -64,9 +69,15 @@ def eqa_answer(view: KnowledgeView, goal: Goal) -> str | None:
         nearest = min(others, key=lambda k: _floor_gap(subject, k), default=None)
         return None if nearest is None else nearest.receptacle_class
     if goal.asks == "location":
-        around = [k.receptacle_class for k in others if _floor_gap(subject, k) <= ROOM_RADIUS]
-        return most_likely_room(subject.receptacle_class, around)
+        return _room_of(subject, furniture)
     raise ValueError(f"unknown EQA question type {goal.asks!r}")
+
+
+def _room_of(known: KnownReceptacle, furniture: list[KnownReceptacle]) -> str:
+    """The room type a piece of furniture most likely stands in, from the furniture around it."""
+    around = [k.receptacle_class for k in furniture
+              if k.record_id != known.record_id and _floor_gap(known, k) <= ROOM_RADIUS]
+    return most_likely_room(known.receptacle_class, around)
 
 
 def most_likely_room(subject_class: str, nearby_classes: list[str]) -> str:

@@ -149,11 +149,13 @@ class Goal:
 
     `template` names a goal template (iqa_existence, iqa_counting,
     iqa_contains, vsp, eqa); `receptacle_class` is None for whole-room questions.
-    For EQA, `object_class` is the class the question is about (a piece of furniture)
-    and `asks` what the Answerer reads off it: location, color, color_room or relate.
+    For EQA, `object_class` is the class the question is about (a piece of furniture),
+    `asks` what the Answerer reads off it (location, color, color_room or relate) and
+    `room` the room type the question names (color_room, relate; else None).
     """
 
     template: str
     object_class: str
     receptacle_class: str | None = None
     asks: str | None = None
+    room: str | None = None

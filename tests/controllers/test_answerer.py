@@ -65,3 +65,11 @@ def test_eqa_without_the_subject_gives_no_answer():
     view = house_knowledge(("table", (2.0, 2.0)))
     assert answer(view, Goal("eqa", "sofa", asks="color")) is None
     assert answer(view, Goal("eqa", "sofa", asks="location")) is None
+
+
+def test_eqa_names_the_subject_in_the_room_the_question_names():
+    """Two sofas: "the sofa in the bedroom" is the one among bedroom furniture."""
+    view = house_knowledge(("sofa", (1.0, 1.0)), ("television", (1.8, 1.0)), ("fireplace", (1.0, 2.0)),
+                           ("sofa", (7.0, 7.0)), ("bed", (6.0, 7.0)), ("wardrobe_cabinet", (7.0, 6.0)))
+    assert answer(view, Goal("eqa", "sofa", asks="relate", room="bedroom")) == "bed"
+    assert answer(view, Goal("eqa", "sofa", asks="relate", room="living room")) == "television"
