@@ -57,7 +57,7 @@ def eqa_answer(view: KnowledgeView, goal: Goal) -> str | None:
     if not candidates:
         return None
     def preference(known: KnownReceptacle) -> tuple[bool, bool]:
-        in_named_room = goal.room is None or _room_of(known, furniture) == goal.room
+        in_named_room = goal.room is None or room_of(known, furniture) == goal.room
         return not in_named_room, not known.status.checked
 
     subject = min(candidates, key=preference)  # ties: the first seen
@@ -69,12 +69,12 @@ def eqa_answer(view: KnowledgeView, goal: Goal) -> str | None:
         nearest = min(others, key=lambda k: _floor_gap(subject, k), default=None)
         return None if nearest is None else nearest.receptacle_class
     if goal.asks == "location":
-        return _room_of(subject, furniture)
+        return room_of(subject, furniture)
     raise ValueError(f"unknown EQA question type {goal.asks!r}")
 
 
-def _room_of(known: KnownReceptacle, furniture: list[KnownReceptacle]) -> str:
-    """The room type a piece of furniture most likely stands in, from the furniture around it."""
+def room_of(known: KnownReceptacle, furniture: list[KnownReceptacle]) -> str:
+    """The room type a piece of furniture most likely stands in, from the known furniture around it."""
     around = [k.receptacle_class for k in furniture
               if k.record_id != known.record_id and _floor_gap(known, k) <= ROOM_RADIUS]
     return most_likely_room(known.receptacle_class, around)

@@ -36,6 +36,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from hiprl.controllers.acting import Actor, BudgetExhausted
+from hiprl.controllers.answerer import room_of
 from hiprl.controllers.navigator import Navigator
 from hiprl.controllers.observer import Observer
 from hiprl.controllers.search import UNREACHABLE
@@ -187,6 +188,16 @@ class PlannerController:
                          and not k.status.unreachable and can_contain(k.receptacle_class, goal.object_class)
                          and k.receptacle_class != goal.receptacle_class)
 
+    def _subject_elsewhere(self, known: KnownReceptacle) -> bool:
+        """Whether a record of an EQA question's subject class stands, by the furniture around it,
+        in a room of another type than the question names ("the sofa in the bedroom"): it is not
+        the subject, so planning leaves it out and the search goes on."""
+        goal = self.view.goal
+        if goal.template != "eqa" or goal.room is None or known.receptacle_class != goal.object_class:
+            return False
+        furniture = [k for k in self.view.receptacles() if k.receptacle_class != DOORWAY]
+        return room_of(known, furniture) != goal.room
+
     def _done_before_acting(self, known: KnownObject) -> bool:
         """Whether a VSP belief says the task was done before the agent did it: an object of the
         task's class in a receptacle of its target class that the agent did not put there. A
@@ -204,7 +215,8 @@ class PlannerController:
         with their containers. The plan is kept while these stay as they were."""
         searched = self._search_places()
         relevant_receptacle, relevant_object = self._relevant(searched)
-        return frozenset([k.record_id for k in self.view.receptacles() if relevant_receptacle(k)]
+        return frozenset([k.record_id for k in self.view.receptacles()
+                          if relevant_receptacle(k) and not self._subject_elsewhere(k)]
                          + [(k.record_id, k.container) for k in self.view.objects() if relevant_object(k)]
                          + [("search", r) for r in searched])
 
@@ -215,7 +227,7 @@ class PlannerController:
         searched = self._search_places()
         relevant_receptacle, relevant_object = self._relevant(searched)
         for known in self.view.receptacles():
-            if known.status.unreachable or not relevant_receptacle(known):
+            if known.status.unreachable or not relevant_receptacle(known) or self._subject_elsewhere(known):
                 continue
             pose = known.record.interaction_pose or interaction_pose_near(self.view, known)
             if pose is None or not self.navigator.frame.contains(pose.cell):

@@ -63,3 +63,24 @@ def test_the_oracle_names_a_colour_and_knows_the_way(house):
     oracle = OracleAgent().run_episode(house, TASK, episode)
     assert oracle.status == "goal_reached" and oracle.answer in COLOURS
     assert oracle.length <= episode.shortest_path_length + 8  # to its viewing pose, by the shortest way
+
+
+def test_a_subject_in_another_room_type_is_left_out_of_the_problem():
+    """"The chair in the gym": with every landmark known, only the gym's chair is a subject."""
+    from hiprl.controllers.agents import EpisodeControllers
+    from hiprl.controllers.navigator import NavigationConfig
+    from hiprl.perception import GroundTruthDetector
+    from hiprl.planning import DOMAIN_PATH, FastDownwardPlanner, load_domain
+
+    with HouseSimulator("house-unseen-0") as sim:
+        episode = eqa_episode("house-unseen-0", "what color is the chair in the gym?", seed=1)
+        run = EpisodeControllers(sim, episode, GroundTruthDetector(), NavigationConfig(mode="gt"),
+                                 FastDownwardPlanner(), load_domain(DOMAIN_PATH), max_steps=100, planner_timeout=5.0,
+                                 merge_iou=0.3, replan_every_step=False, receptacles_known=True)
+        state, _, _ = run.planner.planning_state()
+        chairs = {r.id for r in state.receptacles if r.receptacle_class == "chair"}
+        gym_chairs = {k.record_id for k in run.knowledge.view.receptacles()
+                      if k.receptacle_class == "chair"
+                      and sim.layout.room(sim.layout.object(k.record.instance_id).room).room_type == "gym"}
+        assert chairs == gym_chairs and len(gym_chairs) == 1
+        run.planner.planner.close()
