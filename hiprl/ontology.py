@@ -124,9 +124,6 @@ class Vocabulary:
     def classes(self) -> tuple[str, ...]:
         return self.object_classes + self.receptacle_classes
 
-    def can_hold(self, receptacle_class: str, object_class: str) -> bool:
-        return object_class in self.can_contain.get(receptacle_class, frozenset())
-
 
 IQUAD = Vocabulary("iquad", SMALL_OBJECT_CLASSES, IQUAD_RECEPTACLE_CLASSES, OPENABLE_CLASSES, CAN_CONTAIN)
 EQA = Vocabulary("eqa", (), EQA_OBJECT_CLASSES + (DOORWAY,), frozenset(), {})

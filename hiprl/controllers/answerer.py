@@ -56,6 +56,7 @@ def eqa_answer(view: KnowledgeView, goal: Goal) -> str | None:
     candidates = [k for k in furniture if k.receptacle_class == goal.object_class]
     if not candidates:
         return None
+
     def preference(known: KnownReceptacle) -> tuple[bool, bool]:
         in_named_room = goal.room is None or room_of(known, furniture) == goal.room
         return not in_named_room, not known.status.checked

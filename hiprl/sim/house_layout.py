@@ -59,7 +59,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hiprl.ontology import DOORWAY
+from hiprl.ontology import DOORWAY, EQA_OBJECT_CLASSES
 from hiprl.sim.layout import DIRECTIONS, ReceptacleSpec, RoomLayout, connected_components
 from hiprl.sim.types import CAMERA_HEIGHT, FIELD_OF_VIEW, GRID_SIZE, HORIZONS, AgentPose, ObjectState
 
@@ -126,7 +126,7 @@ OBJECT_SIZES: dict[str, tuple[float, float, float]] = {
     "loudspeaker": (0.3, 0.3, 1.0), "dressing_table": (1.0, 0.45, 1.5), "shoes_cabinet": (0.9, 0.35, 0.9),
     "towel_rack": (0.7, 0.2, 1.0), "water_dispenser": (0.35, 0.35, 1.35),
 }
-OBJECT_CLASSES: tuple[str, ...] = tuple(OBJECT_SIZES)
+OBJECT_CLASSES: tuple[str, ...] = EQA_OBJECT_CLASSES  # the shared vocabulary's; OBJECT_SIZES lists them in order
 FREE_STANDING = ("table", "ottoman")  # placed anywhere in the room; chairs go to a table; the rest against a wall
 CLASS_COLOURS: dict[str, tuple[str, ...]] = {
     "sofa": _UPHOLSTERY, "ottoman": _UPHOLSTERY, "bed": _UPHOLSTERY, "chair": _UPHOLSTERY, "car": COLOURS,

@@ -253,3 +253,12 @@ def test_an_objects_opening_pose_is_one_of_its_viewing_poses():
     for spec in house.receptacles[:3]:
         assert spec.opening_pose in viewing_poses(house, spec.object_id)
         assert path_length(house, spec.opening_pose, spec.object_id) == 0
+
+
+def test_every_class_the_vocabulary_names_is_sized_and_coloured():
+    """The houses' tables and the shared EQA vocabulary (hiprl.ontology) list the same classes."""
+    from hiprl.ontology import EQA_OBJECT_CLASSES
+    from hiprl.sim.house_layout import CLASS_COLOURS, OBJECT_SIZES
+
+    assert tuple(OBJECT_SIZES) == EQA_OBJECT_CLASSES == OBJECT_CLASSES
+    assert set(CLASS_COLOURS) == set(EQA_OBJECT_CLASSES)
