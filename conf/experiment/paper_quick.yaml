@@ -10,7 +10,7 @@
 # The count is a sweep parameter, so it wins over each job's own (the paper's) count, and
 # an eval.episodes=N on the command line wins over it.
 # Measured on a 2-core machine shared with another evaluation (17 December 2026): 19 minutes
-# for the 24 jobs, 17 of them in the 6 learned-perception jobs (40 to 90 s an episode); the
+# for the 24 IQA and VSP jobs, 17 of them in the 6 learned-perception jobs (40 to 90 s an episode); the
 # GT jobs take 2 to 25 s each.
 defaults:
   - paper

@@ -2,7 +2,7 @@
 
 Numbers are from the paper's LaTeX source (Gordon, Fox, Farhadi, "What Should I
 Do Now? Marrying Reinforcement Learning and Symbolic Planning"): Table 1
-(unseen rooms, three levels of ground truth), Table 2 (seen and unseen rooms)
+(unseen rooms, three levels of ground truth; IQUAD V1, EQA V1 and VSP), Table 2 (seen and unseen rooms)
 and the learning-speed marks. Its bar chart is an image whose values are not in
 the source: only the bars that repeat Table 1 (Planner Only, HIP-RL) are known.
 Scores are fractions (0.5691 for 56.91%), lengths primitive actions.
@@ -25,9 +25,11 @@ from omegaconf import DictConfig, OmegaConf
 
 from hiprl.runner.sweep import SweepSummary
 
-#: The paper's test sets: IQUAD V1 (3 question types x 640 unseen, x 800 seen) and VSP.
+#: The paper's test sets: IQUAD V1 (3 question types x 640 unseen, x 800 seen), EQA V1's
+#: validation questions (unseen houses only) and VSP.
 PAPER_EPISODES: dict[str, dict[str, int]] = {
     "iqa": {"unseen": 1920, "seen": 2400},
+    "eqa": {"unseen": 853},
     "vsp": {"unseen": 640, "seen": 800},
 }
 
@@ -43,20 +45,29 @@ LEVEL_NAMES: dict[str, str] = {
     "gt_det_nav": "GT Detections and Nav",
 }
 
-#: Table 1 (unseen rooms): (method, level) -> task -> (score, episode length, SSPL).
-#: "himn" is the IQUAD state of the art the paper compares with (not reimplemented here);
-#: the planner with global information's 100% and SSPL 1 hold by definition.
-TABLE1: dict[tuple[str, str | None], dict[str, tuple[float, float, float]]] = {
-    ("oracle", None): {"iqa": (1.0, 88.710, 1.0), "vsp": (1.0, 87.477, 1.0)},
+#: Table 1 (unseen rooms): (method, level) -> task -> (score, episode length, SSPL), None where
+#: the paper prints "-". "himn" is the IQUAD state of the art the paper compares with, "nmc" EQA
+#: V1's (Das et al. 2018's neural modular controller); neither is reimplemented here. The planner
+#: with global information's 100% and SSPL 1 hold by definition (EQA's length, 10, is the
+#: distance every episode starts from its subject).
+TABLE1: dict[tuple[str, str | None], dict[str, tuple[float, float | None, float | None]]] = {
+    ("oracle", None): {"iqa": (1.0, 88.710, 1.0), "eqa": (1.0, 10.0, 1.0), "vsp": (1.0, 87.477, 1.0)},
     ("himn", "learned"): {"iqa": (0.5252, 586.890, 0.015)},
-    ("planner_only", "learned"): {"iqa": (0.5691, 138.644, 0.105), "vsp": (0.1141, 105.559, 0.059)},
-    ("hiprl", "learned"): {"iqa": (0.6599, 357.690, 0.086), "vsp": (0.4601, 427.784, 0.189)},
+    ("nmc", "learned"): {"eqa": (0.5358, None, None)},
+    ("planner_only", "learned"): {"iqa": (0.5691, 138.644, 0.105), "eqa": (0.4953, 44.424, 0.002),
+                                  "vsp": (0.1141, 105.559, 0.059)},
+    ("hiprl", "learned"): {"iqa": (0.6599, 357.690, 0.086), "eqa": (0.5841, 154.781, 0.007),
+                           "vsp": (0.4601, 427.784, 0.189)},
     ("himn", "gt_det"): {"iqa": (0.6427, 531.840, 0.042)},
-    ("planner_only", "gt_det"): {"iqa": (0.7453, 169.773, 0.251), "vsp": (0.4344, 161.998, 0.245)},
-    ("hiprl", "gt_det"): {"iqa": (0.8125, 297.238, 0.177), "vsp": (0.7375, 254.367, 0.362)},
+    ("planner_only", "gt_det"): {"iqa": (0.7453, 169.773, 0.251), "eqa": (0.5415, 22.780, 0.025),
+                                 "vsp": (0.4344, 161.998, 0.245)},
+    ("hiprl", "gt_det"): {"iqa": (0.8125, 297.238, 0.177), "eqa": (0.6528, 127.011, 0.017),
+                          "vsp": (0.7375, 254.367, 0.362)},
     ("himn", "gt_det_nav"): {"iqa": (0.6985, 655.100, 0.046)},
-    ("planner_only", "gt_det_nav"): {"iqa": (0.6807, 56.961, 0.091), "vsp": (0.3172, 48.095, 0.268)},
-    ("hiprl", "gt_det_nav"): {"iqa": (0.8330, 182.191, 0.325), "vsp": (0.8188, 161.013, 0.549)},
+    ("planner_only", "gt_det_nav"): {"iqa": (0.6807, 56.961, 0.091), "eqa": (0.4964, 18.784, 0.004),
+                                     "vsp": (0.3172, 48.095, 0.268)},
+    ("hiprl", "gt_det_nav"): {"iqa": (0.8330, 182.191, 0.325), "eqa": (0.6552, 65.237, 0.033),
+                              "vsp": (0.8188, 161.013, 0.549)},
 }
 
 #: Table 2: (task, level) -> split -> (score, episode length, SSPL), HIP-RL only.
@@ -77,7 +88,8 @@ LEARNING_MARKS: dict[int, str] = {26_000: "26k (paper: matches HIMN)", 120_000: 
 FIXED_BY_JOB: tuple[str, ...] = ("task", "split", "controller", "perception", "navigation")
 
 
-def paper_value(method: str, level: str | None, task: str, split: str = "unseen") -> tuple[float, float, float] | None:
+def paper_value(method: str, level: str | None, task: str,
+                split: str = "unseen") -> tuple[float, float | None, float | None] | None:
     """The paper's (score, length, SSPL) for a cell, or None where the paper has none."""
     if split == "seen":
         return TABLE2.get((task, level or ""), {}).get("seen") if method == "hiprl" else None

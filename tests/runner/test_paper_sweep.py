@@ -22,6 +22,7 @@ from hiprl.runner.sweep import DONE_FILE, job_is_complete
 from hiprl.runner.validate import validate_config
 
 JOBS_DIR = CONF_DIR / "experiment" / "paper_jobs"
+JOBS = 28  # IQA 12, VSP 12, EQA 4
 # What each job is, from its name: <task>/<split>_<controller>[_<level>].
 LEVELS = {"learned": ("learned", "mapped"), "gt_det": ("gt", "mapped"), "gt_det_nav": ("gt", "gt")}
 
@@ -47,7 +48,7 @@ def compose_job(job: str, experiment: str = "paper"):
 def test_the_sweep_lists_every_job_once_each_reference_before_its_users() -> None:
     files = sorted(str(path.relative_to(JOBS_DIR).with_suffix("")) for path in JOBS_DIR.rglob("*.yaml"))
     jobs = swept_jobs()
-    assert sorted(jobs) == files and len(jobs) == len(set(jobs)) == 24
+    assert sorted(jobs) == files and len(jobs) == len(set(jobs)) == JOBS
     for position, job in enumerate(jobs):
         task, name = job.split("/")
         split = name.split("_")[0]
@@ -164,7 +165,7 @@ def test_the_quick_paper_sweep_and_its_report(tmp_path: Path) -> None:
                            if not (Path("hiprl/learning/checkpoints") / f"learning_only_{task}.pt").is_file())
     assert failed == learning_only, result.stderr[-3000:]
     assert result.returncode == (1 if failed else 0)
-    assert len(list(sweep.rglob(DONE_FILE))) == 24 - len(failed)
+    assert len(list(sweep.rglob(DONE_FILE))) == JOBS - len(failed)
     report = subprocess.run([sys.executable, "-m", "hiprl.runner.report", str(sweep)], capture_output=True,
                             text=True, timeout=600, check=False)
     assert report.returncode == 0, report.stderr
@@ -173,4 +174,4 @@ def test_the_quick_paper_sweep_and_its_report(tmp_path: Path) -> None:
     for figure in ("bar_chart.png", "iqa_question_types.png"):
         assert (sweep / "figures" / figure).is_file()
     rerun = hiprl(*args, timeout=600)
-    assert rerun.stderr.count("skipped, already complete") == 24 - len(failed)
+    assert rerun.stderr.count("skipped, already complete") == JOBS - len(failed)

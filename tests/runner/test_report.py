@@ -142,7 +142,7 @@ def test_report_lays_out_table1_with_intervals_paper_numbers_and_marked_gaps(tmp
     assert oracle[8] == "12" and oracle[9].startswith("91.7% [")  # VSP: its own run
     assert oracle[1].startswith("12†")  # IQA: read from a run's reference columns, and marked
     assert "HIP-RL − Planner Only" in text  # the paired comparison
-    assert "failed" in table_row(text, "Learning Only (learned detections)")[4]
+    assert "failed" in table_row(text, "Learning Only (learned detections)")[7]  # IQA, EQA, then VSP
     assert "no checkpoint at learning_only_vsp.pt" in text
     for figure in ("bar_chart.png", "iqa_question_types.png"):
         assert (tmp_path / "out" / "figures" / figure).read_bytes()[:8] == PNG
@@ -229,3 +229,41 @@ def test_nothing_to_report_or_runs_that_cannot_be_compared_say_so_in_one_line(tm
     assert len(lines) == 1 and lines[0].startswith("hiprl: error:")
     assert ("cover different episodes" if case == "mixed" else "no runs under") in lines[0]
     assert not (tmp_path / "out" / "report.md").exists()
+
+
+def write_eqa_run(directory: Path, controller: str, navigation: str, successes: list[bool]) -> Path:
+    """An EQA run: questions of each EQA type, Language Only right on every third."""
+    from hiprl.tasks.eqa import EQAQuestion
+
+    kinds = [EQAQuestion("color", "sofa"), EQAQuestion("location", "piano"),
+             EQAQuestion("color_room", "bed", "bedroom"), EQAQuestion("relate", "sofa", "living room", "next to")]
+    directory.mkdir(parents=True)
+    rows = [{"scene": f"house-unseen-{index}", "seed": index, "question": kinds[index % 4].text,
+             "success": success, "length": 20, "shortest_path_length": 10, "reference_success": True,
+             "baseline_success": index % 3 == 0} for index, success in enumerate(successes)]
+    (directory / "metrics.json").write_text(json.dumps({
+        "task": "eqa", "controller": controller, "perception": "gt", "navigation": navigation, "split": "unseen",
+        "episodes": len(rows), "accuracy": sum(successes) / len(rows)}))
+    (directory / "episodes.jsonl").write_text("".join(json.dumps(row) + "\n" for row in rows))
+    return directory
+
+
+def test_eqa_has_table1_columns_of_its_own_a_bar_and_its_question_types(tmp_path: Path) -> None:
+    root = sweep(tmp_path)
+    write_eqa_run(root / "eqa" / "unseen_planner_only_gt_det", "planner_only", "mapped", [True, False] * 6)
+    text = write_report([root], tmp_path / "out", resamples=100).read_text()
+    block = text[text.index("### Table 1, EQA V1 columns"):text.index("## Table 2")]
+    row = table_row(block, "Planner Only with GT Detections")
+    assert row[1] == "12" and row[2].startswith("50.0% [") and row[3] == "54.15%" and row[5] == "22.8"
+    # SSPL is shifted by Language Only's accuracy (4 of 12), as IQA's: (0.5 - 1/3) / (2/3) * SPL 0.25
+    assert row[6].startswith("0.062 [")
+    assert table_row(block, "NMC (the paper's EQA state of the art)")[3] == "53.58%"
+    assert table_row(block, "HIP-RL")[1] == "no run" and table_row(block, "HIP-RL")[3] == "58.41%"
+    assert "HIMN" not in block  # the paper gives HIMN no EQA number
+    section = text[text.index("## EQA accuracy by question type"):]
+    by_type = table_row(section, "Planner Only (GT Detections)")
+    # location, color, color_room, relate; every color and color_room question answered right
+    assert [cell.split("%")[0] for cell in by_type[3:]] == ["0.0", "100.0", "100.0", "0.0"]
+    assert all(cell.endswith("(n=3)") for cell in by_type[3:])
+    assert "| EQA n | EQA accuracy |" in text.replace("| paper |", "|")
+    assert (tmp_path / "out" / "figures" / "eqa_question_types.png").read_bytes()[:8] == PNG

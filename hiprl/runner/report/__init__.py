@@ -8,15 +8,16 @@ columns), and writes OUTDIR/report.md and OUTDIR/figures/*.png (OUTDIR: the
 first DIR unless given):
 
 - Table 1 (unseen rooms; learned detections, GT Detections, GT Detections and
-  Nav x Planner Only and HIP-RL, and the planner with global information) and
-  Table 2 (HIP-RL on seen and unseen rooms), IQA and VSP, the paper's number
-  beside each of ours;
+  Nav x Planner Only and HIP-RL, and the planner with global information), IQA
+  and VSP, then its EQA columns, and Table 2 (HIP-RL on seen and unseen rooms,
+  IQA and VSP: EQA has unseen houses only), the paper's number beside each of ours;
 - which differences are real: paired bootstrap intervals of HIP-RL minus
   Planner Only (and Learning Only) on the same episodes;
-- the bar chart of accuracy or success per method and task;
+- the bar chart of accuracy or success per method and task (IQA, EQA, VSP);
 - the learning-speed figure: training curves of HIP-RL and Learning Only
   against hierarchical steps, Planner Only's level, the paper's 26k and 120k;
-- IQA accuracy by question type (existence, counting, contains).
+- accuracy by question type: IQA's (existence, counting, contains) and EQA's
+  (location, color, color_room, relate).
 
 Every number of ours comes with its episode count and a 95% confidence interval
 (percentile bootstrap over episodes, seeded: the report is deterministic). A
@@ -37,6 +38,7 @@ from hiprl.runner.report.runs import (
     LEVEL_FREE,
     LEVEL_LABELS,
     METHOD_NAMES,
+    PAPER_TASK_ORDER,
     SCORE,
     TASK_NAMES,
     ReportError,
@@ -64,6 +66,7 @@ from hiprl.runner.report.statistics import (
 )
 from hiprl.runner.report.tables import (
     COMPARISONS,
+    NOT_REIMPLEMENTED,
     REFERENCE_COLUMNS,
     ROW_NAMES,
     TABLE1_ROWS,
@@ -84,6 +87,8 @@ __all__ = [
     "LEVEL_FREE",
     "LEVEL_LABELS",
     "METHOD_NAMES",
+    "NOT_REIMPLEMENTED",
+    "PAPER_TASK_ORDER",
     "QUESTION_TYPES",
     "REFERENCE_COLUMNS",
     "RESAMPLES",

@@ -1,11 +1,20 @@
-"""Figures: the bar chart of accuracy and success per method (and its table), IQA by question type."""
+"""Figures: the bar chart of accuracy and success per method and task (and its table), accuracy by
+question type."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
 from hiprl.runner.paper import paper_value
-from hiprl.runner.report.runs import LEVEL_FREE, LEVEL_LABELS, METHOD_NAMES, SCORE, TASK_NAMES
+from hiprl.runner.report.runs import (
+    LEVEL_FREE,
+    LEVEL_LABELS,
+    METHOD_NAMES,
+    PAPER_TASK_ORDER,
+    SCORE,
+    TASK_NAMES,
+    places,
+)
 from hiprl.runner.report.statistics import QUESTION_TYPES, Estimate
 from hiprl.runner.report.tables import Report, md_row
 
@@ -23,14 +32,15 @@ BAR_LEVELS = ("learned", "gt_det", "gt_det_nav")
 
 
 def bar_chart(report: Report, out: Path) -> Path:
-    """Accuracy (IQA) and success (VSP) per method, a bar per level of ground truth, 95% intervals,
-    the paper's values as black diamonds; a missing bar says why."""
+    """Accuracy (IQA, EQA) and success (VSP) per method, a bar per level of ground truth, 95%
+    intervals, the paper's values as black diamonds; a missing bar says why."""
     from hiprl.runner.paper import BAR_METHODS
 
     plt = _pyplot()
-    figure, axes = plt.subplots(1, 2, figsize=(12, 5.2), layout="constrained", sharey=True)
+    figure, axes = plt.subplots(1, len(PAPER_TASK_ORDER), figsize=(6 * len(PAPER_TASK_ORDER), 5.2),
+                                layout="constrained", sharey=True)
     width = 0.26
-    for axis, task in zip(axes, ("iqa", "vsp"), strict=True):
+    for axis, task in zip(axes, PAPER_TASK_ORDER, strict=True):
         for position, method in enumerate(BAR_METHODS):
             levels = bar_levels(report, task, method)
             for offset, level in enumerate(levels):
@@ -53,7 +63,7 @@ def bar_chart(report: Report, out: Path) -> Path:
                 if paper is not None:
                     axis.plot(x, paper[0], "kD", markersize=5)
         axis.set_xticks(range(len(BAR_METHODS)), [METHOD_NAMES[m] for m in BAR_METHODS])
-        axis.set(title=f"{TASK_NAMES[task]} (unseen rooms): {SCORE[task]}", ylim=(0, 1.08),
+        axis.set(title=f"{TASK_NAMES[task]} (unseen {places(task)}): {SCORE[task]}", ylim=(0, 1.08),
                  xlim=(-0.6, len(BAR_METHODS) - 0.4))
         axis.grid(axis="y", alpha=0.3)
     from matplotlib.lines import Line2D
@@ -82,37 +92,44 @@ def bar_levels(report: Report, task: str, method: str) -> tuple[str | None, ...]
 
 
 def bar_table(report: Report) -> list[str]:
-    """The bar chart's numbers: a row per bar, IQA and VSP side by side."""
+    """The bar chart's numbers: a row per bar, the tasks side by side."""
     from hiprl.runner.paper import BAR_METHODS
 
-    lines = [md_row(["method", "IQA n", "IQA accuracy", "paper", "VSP n", "VSP success", "paper"]),
-             md_row(["---"] + ["---:"] * 6)]
+    header = ["method"]
+    for task in PAPER_TASK_ORDER:
+        header += [f"{TASK_NAMES[task]} n", f"{TASK_NAMES[task]} {SCORE[task]}", "paper"]
+    lines = [md_row(header), md_row(["---"] + ["---:"] * (len(header) - 1))]
     for method in BAR_METHODS:
-        for level in dict.fromkeys(bar_levels(report, "iqa", method) + bar_levels(report, "vsp", method)):
+        levels = [level for task in PAPER_TASK_ORDER for level in bar_levels(report, task, method)]
+        for level in dict.fromkeys(levels):
             name = METHOD_NAMES[method] + ("" if level is None else f" ({LEVEL_LABELS[level]})")
             cells = [name]
-            for task in ("iqa", "vsp"):
+            for task in PAPER_TASK_ORDER:
                 paper = paper_value(method, level, task)
                 cells += report.metric_cells(task, "unseen", method, level, paper)[:3]
             lines.append(md_row(cells))
     return lines
 
 
-def question_type_figure(series: list[tuple[str, dict[str, tuple[int, Estimate]]]], out: Path) -> Path:
+def question_type_figure(series: list[tuple[str, dict[str, tuple[int, Estimate]]]], out: Path,
+                         task: str = "iqa") -> Path:
+    kinds = QUESTION_TYPES[task]
     plt = _pyplot()
     figure, axis = plt.subplots(figsize=(max(7, 1.6 * len(series) + 4), 4.5), constrained_layout=True)
     width = 0.8 / max(len(series), 1)
     for index, (name, by_type) in enumerate(series):
-        for position, kind in enumerate(QUESTION_TYPES):
+        label = name  # on the series' first bar only
+        for position, kind in enumerate(kinds):
             _count, estimate = by_type.get(kind, (0, Estimate(None)))
             if estimate.value is None:
                 continue
             x = position + (index - (len(series) - 1) / 2) * width
             errors = None if estimate.low is None else [[estimate.value - estimate.low], [estimate.high - estimate.value]]
-            axis.bar(x, estimate.value, width * 0.92, color=f"C{index}", yerr=errors, capsize=2,
-                     label=name if position == 0 else None)
-    axis.set_xticks(range(len(QUESTION_TYPES)), QUESTION_TYPES)
-    axis.set(ylim=(0, 1.05), ylabel="accuracy", title="IQA accuracy by question type (unseen rooms, 95% CI)")
+            axis.bar(x, estimate.value, width * 0.92, color=f"C{index}", yerr=errors, capsize=2, label=label)
+            label = None
+    axis.set_xticks(range(len(kinds)), kinds)
+    axis.set(ylim=(0, 1.05), ylabel="accuracy",
+             title=f"{TASK_NAMES[task]} accuracy by question type (unseen {places(task)}, 95% CI)")
     axis.grid(axis="y", alpha=0.3)
     axis.legend(fontsize=7, loc="lower right")
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -13,6 +13,7 @@ from typing import Any
 
 from hiprl.errors import HiprlError
 from hiprl.runner.paper import LEVEL_NAMES
+from hiprl.tasks.metrics import SUCCESS_KEY
 
 METHOD_NAMES = {
     "planner_only": "Planner Only",
@@ -23,9 +24,16 @@ METHOD_NAMES = {
     "random": "Random",
     "scripted": "Scripted hierarchy",
     "himn": "HIMN",
+    "nmc": "NMC",
 }
-SCORE = {"iqa": "accuracy", "vsp": "success"}
-TASK_NAMES = {"iqa": "IQA", "vsp": "VSP"}
+SCORE = dict(SUCCESS_KEY)  # task -> the metrics.json key of its score
+TASK_NAMES = {"iqa": "IQA", "eqa": "EQA", "vsp": "VSP"}
+PAPER_TASK_ORDER = ("iqa", "eqa", "vsp")  # the paper's Table 1 columns
+
+
+def places(task: str) -> str:
+    """What a task's episodes happen in: EQA's houses, the others' rooms."""
+    return "houses" if task == "eqa" else "rooms"
 LEVEL_FREE = ("oracle", "language_only")  # their results do not depend on perception or navigation
 
 

@@ -11,7 +11,11 @@ import numpy as np
 
 from hiprl.runner.report.runs import SCORE, Run, episode_key
 
-QUESTION_TYPES = ("existence", "counting", "contains")
+#: The question types a task's accuracy is broken down by (IQUAD V1's, EQA V1's).
+QUESTION_TYPES: dict[str, tuple[str, ...]] = {
+    "iqa": ("existence", "counting", "contains"),
+    "eqa": ("location", "color", "color_room", "relate"),
+}
 RESAMPLES = 1000
 
 
@@ -68,7 +72,8 @@ def bootstrap_stats(success: np.ndarray, length: np.ndarray, shortest: np.ndarra
         efficiency = np.where(success > 0, np.where(longest == 0, 1.0, shortest / np.where(longest == 0, 1, longest)), 0)
         spl_samples = efficiency[index].mean(axis=1)
         spl = estimate(efficiency.mean(), spl_samples)
-        b = baseline.astype(float) if (task == "iqa" and baseline is not None) else np.zeros(n)
+        # Question answering shifts by Language Only's accuracy; a VSP task is never done standing still.
+        b = baseline.astype(float) if (SCORE[task] == "accuracy" and baseline is not None) else np.zeros(n)
         with np.errstate(divide="ignore", invalid="ignore"):
             b_samples = b[index].mean(axis=1)
             sspl_samples = (success[index].mean(axis=1) - b_samples) / (1 - b_samples) * spl_samples
@@ -95,8 +100,8 @@ def run_stats(run: Run, resamples: int = RESAMPLES, seed: int = 0) -> Stats | No
     rows = run.rows
     stats = bootstrap_stats(column(rows, "success"), column(rows, "length"), column(rows, "shortest_path_length"),
                             column(rows, "baseline_success"), run.task, resamples, seed)
-    if run.task == "iqa":
-        stats.by_type = by_question_type(rows, "success", resamples, seed)
+    if run.task in QUESTION_TYPES:
+        stats.by_type = by_question_type(rows, "success", run.task, resamples, seed)
     return stats
 
 
@@ -111,14 +116,18 @@ def derived_stats(kind: str, source: Run, resamples: int = RESAMPLES, seed: int 
     length = shortest if kind == "oracle" else np.zeros(len(rows))
     stats = bootstrap_stats(success, length, shortest, baseline, source.task, resamples, seed)
     stats.derived_from = source.path
-    if source.task == "iqa":
+    if source.task in QUESTION_TYPES:
         stats.by_type = by_question_type(rows, "reference_success" if kind == "oracle" else "baseline_success",
-                                         resamples, seed)
+                                         source.task, resamples, seed)
     return stats
 
 
-def question_type(row: dict) -> str | None:
-    from hiprl.tasks.iqa import parse_question
+def question_type(row: dict, task: str = "iqa") -> str | None:
+    """The type of an episode's question (IQUAD's or EQA's), None for a row without one."""
+    if task == "eqa":
+        from hiprl.tasks.eqa import parse_question
+    else:
+        from hiprl.tasks.iqa import parse_question
 
     try:
         return parse_question(row["question"]).type
@@ -126,19 +135,19 @@ def question_type(row: dict) -> str | None:
         return None
 
 
-def by_question_type(rows: list[dict], key: str, resamples: int = RESAMPLES,
+def by_question_type(rows: list[dict], key: str, task: str = "iqa", resamples: int = RESAMPLES,
                      seed: int = 0) -> dict[str, tuple[int, Estimate]]:
-    """Accuracy (of `key`) per IQUAD question type: (episodes, estimate with interval)."""
+    """Accuracy (of `key`) per question type of the task: (episodes, estimate with interval)."""
     grouped: dict[str, list[float]] = defaultdict(list)
     for row in rows:
-        kind = question_type(row)
+        kind = question_type(row, task)
         if kind is not None:
             grouped[kind].append(float(bool(row.get(key))))
     result = {}
-    for kind in QUESTION_TYPES:
+    for kind in QUESTION_TYPES[task]:
         if grouped[kind]:
             values = np.array(grouped[kind])
-            result[kind] = (len(values), bootstrap_stats(values, np.zeros(len(values)), None, None, "iqa",
+            result[kind] = (len(values), bootstrap_stats(values, np.zeros(len(values)), None, None, task,
                                                          resamples, seed).score)
     return result
 

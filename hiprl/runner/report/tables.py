@@ -154,13 +154,14 @@ def _header(groups: Sequence[tuple[str, str]]) -> list[str]:
 
 TABLE1_ROWS: tuple[tuple[str, str | None], ...] = (
     ("oracle", None),
-    ("himn", "learned"), ("planner_only", "learned"), ("hiprl", "learned"),
+    ("himn", "learned"), ("nmc", "learned"), ("planner_only", "learned"), ("hiprl", "learned"),
     ("himn", "gt_det"), ("planner_only", "gt_det"), ("hiprl", "gt_det"),
     ("himn", "gt_det_nav"), ("planner_only", "gt_det_nav"), ("hiprl", "gt_det_nav"),
 )
 ROW_NAMES = {
     ("oracle", None): "Planner With Global Information (shortest-path estimate)",
     ("himn", "learned"): "HIMN (the paper's IQUAD state of the art)",
+    ("nmc", "learned"): "NMC (the paper's EQA state of the art)",
     ("planner_only", "learned"): "Planner Only",
     ("hiprl", "learned"): "HIP-RL",
     ("himn", "gt_det"): "HIMN with GT Detections",
@@ -172,16 +173,23 @@ ROW_NAMES = {
 }
 
 
-def table1(report: Report) -> list[str]:
-    lines = _header([("IQA", "iqa"), ("VSP", "vsp")])
+NOT_REIMPLEMENTED = ("himn", "nmc")  # the paper's state-of-the-art rows: its numbers, no runs of ours
+
+
+def table1(report: Report, tasks: Sequence[str] = ("iqa", "vsp")) -> list[str]:
+    """Table 1's rows for these tasks' columns; a state-of-the-art row the paper gives none of
+    them is left out."""
+    lines = _header([(TASK_NAMES[task], task) for task in tasks])
     for method, level in TABLE1_ROWS:
+        papers = {task: TABLE1.get((method, level), {}).get(task) for task in tasks}
+        if method in NOT_REIMPLEMENTED and not any(papers.values()):
+            continue
         cells = [ROW_NAMES[(method, level)]]
-        for task in ("iqa", "vsp"):
-            paper = TABLE1.get((method, level), {}).get(task)
+        for task in tasks:
             not_here = None
-            if method == "himn":
-                not_here = "not in hiprl" if paper is not None else "—"
-            cells += report.metric_cells(task, "unseen", method, level, paper, not_here)
+            if method in NOT_REIMPLEMENTED:
+                not_here = "not in hiprl" if papers[task] is not None else "—"
+            cells += report.metric_cells(task, "unseen", method, level, papers[task], not_here)
         lines.append(md_row(cells))
     return lines
 
@@ -227,29 +235,30 @@ def differences(report: Report) -> list[str]:
                                 "on the same episodes).")]
 
 
-def question_types(report: Report) -> tuple[list[str], list[tuple[str, dict[str, tuple[int, Estimate]]]]]:
-    """The by-type table's lines, and the unseen rows' (name, by type) for the figure."""
-    lines = [md_row(["method", "rooms", "n", *QUESTION_TYPES]), md_row(["---", "---"] + ["---:"] * 4)]
-    cells = [cell for cell in report.cells if cell[0] == "iqa"]
+def question_types(report: Report, task: str = "iqa") -> tuple[list[str], list[tuple[str, dict[str, tuple[int, Estimate]]]]]:
+    """The task's by-type table's lines, and the unseen rows' (name, by type) for the figure."""
+    kinds = QUESTION_TYPES[task]
+    lines = [md_row(["method", "rooms", "n", *kinds]), md_row(["---", "---"] + ["---:"] * (len(kinds) + 1))]
+    cells = [cell for cell in report.cells if cell[0] == task]
     for split in {cell[1] for cell in cells}:
-        if ("iqa", split, "language_only", None) not in report.cells:
-            cells.append(("iqa", split, "language_only", None))  # read from the reference columns
+        if (task, split, "language_only", None) not in report.cells:
+            cells.append((task, split, "language_only", None))  # read from the reference columns
     cells.sort(key=lambda c: (c[1] != "unseen", str(c[1]), _method_order(c[2]), _level_order(c[3])))
     series = []
     for _, split, method, level in cells:
-        _, stats = report.lookup("iqa", split, method, level)
+        _, stats = report.lookup(task, split, method, level)
         if stats is None or not stats.by_type:
             continue
         name = METHOD_NAMES.get(method, method) + ("" if level is None else f" ({LEVEL_LABELS[level]})")
         name += " †" if stats.derived_from is not None else ""
         row = [name, str(split), str(stats.n)]
-        for kind in QUESTION_TYPES:
+        for kind in kinds:
             count, estimate = stats.by_type.get(kind, (0, Estimate(None)))
             row.append(f"{_percent(estimate)} (n={count})" if count else "no questions")
         lines.append(md_row(row))
         if split == "unseen":
             series.append((name, stats.by_type))
-    return (lines if len(lines) > 2 else ["No IQA run with episodes.jsonl."]), series
+    return (lines if len(lines) > 2 else [f"No {TASK_NAMES[task]} run with episodes.jsonl."]), series
 
 
 def _method_order(method: str) -> int:

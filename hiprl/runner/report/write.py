@@ -11,7 +11,7 @@ from pathlib import Path
 from hiprl.runner.report.curves import find_curves, learning_speed
 from hiprl.runner.report.figures import bar_chart, bar_table, question_type_figure
 from hiprl.runner.report.runs import SCORE, TASK_NAMES, ReportError, check_comparable, find_runs, table
-from hiprl.runner.report.statistics import RESAMPLES, column
+from hiprl.runner.report.statistics import QUESTION_TYPES, RESAMPLES, column
 from hiprl.runner.report.tables import Report, differences, question_types, runs_list, table1, table2
 
 
@@ -41,10 +41,15 @@ def write_report(paths: Sequence[Path], out_dir: Path, resamples: int = RESAMPLE
         f"numbers come from its Table 1 and Table 2 (our rooms are our simulator's, not AI2-THOR's: compare "
         f"shapes, not digits). A cell with no run says so. Episode lengths count every primitive action."), "",
         "## Table 1: levels of ground truth, unseen rooms", "",
-        ("The paper's EQA columns have no counterpart here (EQA is not yet a task of hiprl), nor its HIMN rows. "
-        "The paper's planner with global information has 100% and SSPL 1 by definition; ours is the oracle "
-        "controller as run, whose path lengths are every run's l_i."), "",
+        ("The paper's state-of-the-art rows (HIMN on IQUAD, NMC on EQA) are its numbers only: those agents are "
+        "not reimplemented here. The paper's planner with global information has 100% and SSPL 1 by definition; "
+        "ours is the oracle controller as run, whose path lengths are every run's l_i."), "",
         *table1(report), "",
+        "### Table 1, EQA V1 columns: unseen houses", "",
+        ("EQA V1 ran in House3D on SUNCG houses; ours are the generated houses (`simulator=house`), each "
+        "episode 10 actions from its subject as in the paper. The paper's l_i is those 10 actions; ours is the "
+        "oracle's path to the pose it looks at the subject from."), "",
+        *table1(report, ("eqa",)), "",
         "## Table 2: seen and unseen rooms (HIP-RL)", "",
         *table2(report),
         "## Which differences are real", "",
@@ -55,7 +60,8 @@ def write_report(paths: Sequence[Path], out_dir: Path, resamples: int = RESAMPLE
     bar = bar_chart(report, figures_dir / "bar_chart.png")
     lines += ["## Accuracy and success per method (the paper's bar chart)", "",
               f"![bar chart](figures/{bar.name})", "", *bar_table(report), "",
-              ("Unseen rooms; a bar per level of ground truth with its 95% interval; black diamonds are the paper's "
+              ("Unseen rooms (EQA: unseen houses); a bar per level of ground truth with its 95% interval; black "
+              "diamonds are the paper's "
               "Table 1 values (its bar chart's own values for Learning Only and Language Only are not in its "
               "source). Language Only never moves, so one bar; hatched bars are read from reference columns (†)."), ""]
     speed_lines, _ = learning_speed(report, figures_dir)
@@ -63,11 +69,12 @@ def write_report(paths: Sequence[Path], out_dir: Path, resamples: int = RESAMPLE
               ("Training curves (trailing mean of 10 rows; raw rows faint) against hierarchical steps; the dashed "
               "line is Planner Only's level, the dotted lines the paper's marks (26,000 steps: HIP-RL matches "
               "HIMN's final IQA accuracy; 120,000: converged)."), "", *speed_lines, ""]
-    type_lines, series = question_types(report)
-    lines += ["## IQA accuracy by question type", "", *type_lines, ""]
-    if series:
-        figure = question_type_figure(series, figures_dir / "iqa_question_types.png")
-        lines += [f"![IQA by question type](figures/{figure.name})", ""]
+    for task in QUESTION_TYPES:
+        type_lines, series = question_types(report, task)
+        lines += [f"## {TASK_NAMES[task]} accuracy by question type", "", *type_lines, ""]
+        if series:
+            figure = question_type_figure(series, figures_dir / f"{task}_question_types.png", task)
+            lines += [f"![{TASK_NAMES[task]} by question type](figures/{figure.name})", ""]
     lines += ["## Runs", "", *runs_list(report), ""]
     others = [run for run in report.cells.values() if run.controller not in ("oracle", "language_only", "planner_only",
                                                                                "hiprl", "learning_only")]
