@@ -44,6 +44,12 @@ class Observer:
             self.navigator.observe(observation)
         return result
 
+    def detections_in_view(self) -> list[Detection] | None:
+        """The last look's detections while no action has been taken since it, else None."""
+        if self._view is None or self._view[0] != self.actor.steps:
+            return None
+        return list(self._view[1])
+
     def point_at(self, object_class: str, box: Box3D) -> tuple[float, float] | None:
         """The image point of the current view's detection of a believed object (class and
         world box): the detection of that class with the largest share of its box inside

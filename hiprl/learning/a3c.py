@@ -161,7 +161,7 @@ class RolloutStep:
     entropy: torch.Tensor  # of the policy at this state
     value: torch.Tensor
     reward: float
-    answer_logits: torch.Tensor | None  # (1, len(ANSWERS)) or None without an answer head
+    answer_logits: torch.Tensor | None  # (1, len(answers)) or None without an answer head
 
 
 @dataclass

@@ -21,11 +21,11 @@ from hiprl.errors import ConfigError
 from hiprl.learning.environment import RewardConfig
 from hiprl.learning.hierarchical_env import DIRECT_CONTROLLERS, HierarchicalConfig, HierarchicalEnv
 from hiprl.learning.imitation import ScriptedMetaController
-from hiprl.learning.kitchen_env import EpisodeConfig, answer_value
+from hiprl.learning.kitchen_env import EpisodeConfig
 from hiprl.learning.language_only import DEFAULT_CHECKPOINT, LanguageOnlyModel
 from hiprl.learning.learning_only import LearningOnlyConfig, LearningOnlyEnv
-from hiprl.learning.network import ANSWERS
 from hiprl.learning.policy import Policy, load_policy, run_episode
+from hiprl.learning.task_interface import task_interface
 from hiprl.perception import Detector, GroundTruthDetector
 from hiprl.planning import Planner, get_planner
 from hiprl.tasks.eqa import EQAEpisode
@@ -34,17 +34,16 @@ from hiprl.tasks.eqa import language_only_answer as eqa_language_only_answer
 CHECKPOINTS_DIR = Path(__file__).resolve().parent / "checkpoints"
 
 
-#: The tasks the learned controllers' hierarchical environment plays (EQA's houses are not yet one).
-KITCHEN_TASKS = ("iqa", "vsp")
-
-
 def shipped_checkpoint(kind: str, task: str) -> Path:
     return CHECKPOINTS_DIR / f"{kind}_{task}.pt"
 
 
 def agent_outcome(env: Any, judgement: Any, started: float) -> EpisodeOutcome:
     """The runner's EpisodeOutcome of an episode a learning environment judged."""
-    answer = answer_value(ANSWERS.index(judgement.answer)) if judgement.answer is not None else None
+    interface = env.interface
+    answer = None
+    if judgement.answer is not None:
+        answer = interface.answer_value(interface.answers.index(judgement.answer))
     seconds = {k: round(v, 4) for k, v in env.run.actor.seconds.items()}
     seconds["total"] = round(time.perf_counter() - started, 4)
     return EpisodeOutcome(answer, judgement.primitive_steps, judgement.ended_by, judgement.details["trace"], seconds,
@@ -82,7 +81,7 @@ class _KitchenEpisodeAgent:
 @dataclass
 class _LearnedAgent(_KitchenEpisodeAgent):
     checkpoint: str | None = None  # None: the checkpoint shipped for the task
-    task: str | None = None  # "iqa" or "vsp": load (and check) the checkpoint when built
+    task: str | None = None  # "iqa", "vsp" or "eqa": load (and check) the checkpoint when built
     greedy: bool = False  # False: actions sampled from the policy, seeded by the episode (reproducible)
     kind = ""
 
@@ -93,10 +92,8 @@ class _LearnedAgent(_KitchenEpisodeAgent):
             self.policy(self.task)
 
     def policy(self, task: str) -> Policy:
-        if task not in KITCHEN_TASKS:
-            raise ValueError(f"controller {self.kind!r} has no Meta-Controller for task {task!r}: its environment and "
-                             f"training are the kitchens' ({', '.join(KITCHEN_TASKS)}); use controller=planner_only")
         if task not in self._policies:
+            task_interface(task)  # an unknown task fails here, in one line
             path = self.checkpoint or shipped_checkpoint(self.kind, task)
             self._policies[task] = load_policy(path, task=task, kind=self.kind, greedy=self.greedy)
         return self._policies[task]
@@ -122,7 +119,8 @@ class HiprlAgent(_LearnedAgent):
     def environment(self, sim: Any, policy: Policy) -> HierarchicalEnv:
         config = HierarchicalConfig(controllers=policy.actions, max_hierarchical_steps=self.max_hierarchical_steps,
                                     episode=self.episode_config())
-        return HierarchicalEnv(lambda scene: sim, self.perception, self.navigation, self.planner, config)
+        return HierarchicalEnv(lambda scene: sim, self.perception, self.navigation, self.planner, config,
+                               task=policy.task)
 
 
 @dataclass
@@ -134,7 +132,7 @@ class LearningOnlyAgent(_LearnedAgent):
 
     def environment(self, sim: Any, policy: Policy) -> LearningOnlyEnv:
         return LearningOnlyEnv(lambda scene: sim, self.perception, self.navigation, self.planner,
-                               LearningOnlyConfig(episode=self.episode_config()))
+                               LearningOnlyConfig(episode=self.episode_config()), task=policy.task)
 
 
 @dataclass
@@ -158,7 +156,8 @@ class ScriptedHierarchyAgent(_KitchenEpisodeAgent):
 
     def run_episode(self, sim: Any, task: Any, episode: Any) -> EpisodeOutcome:
         started = time.perf_counter()
-        env = HierarchicalEnv(lambda scene: sim, self.perception, self.navigation, self.planner, self.config)
+        env = HierarchicalEnv(lambda scene: sim, self.perception, self.navigation, self.planner, self.config,
+                              task=task.name)
         return agent_outcome(env, run_episode(env, ScriptedMetaController(env, self.rounds), episode), started)
 
 

@@ -20,8 +20,8 @@ class MetaObservation:
     """The network's inputs for one state."""
 
     object_map: np.ndarray  # (C, H, W) float32: the top-down detected-object map
-    text: str  # the question (IQA) or task (VSP); the learner encodes it with its vocabulary
-    image: np.ndarray  # (S, S, 3) uint8: the current view
+    text: str  # the question (IQA, EQA) or task (VSP); the learner encodes it with its vocabulary
+    image: np.ndarray  # (S, S, C) uint8: the current view (RGB; EQA adds its subject mask, 0 or 255)
     features: np.ndarray  # (F,) float32: what the controllers report (last status, the Answerer's reading, ...)
 
 
@@ -46,8 +46,8 @@ class EpisodeJudgement:
     primitive_steps: int  # every primitive action: the paper's episode length
     learner_steps: int  # hierarchical steps (or primitive steps for Learning Only)
     ended_by: str  # "stopper", "step_budget" or "step_limit"
-    answer: str | None = None  # IQA: the answer given
-    true_answer: int | None = None  # IQA: index into network.ANSWERS, the answer head's label
+    answer: str | None = None  # IQA, EQA: the answer given (a name of the task's answers)
+    true_answer: int | None = None  # IQA, EQA: index into the task's answers, the answer head's label
     details: dict[str, Any] = field(default_factory=dict)
 
 
@@ -55,11 +55,12 @@ class LearningEnv(Protocol):
     actions: tuple[str, ...]  # names of what `step` chooses between
     map_channels: int
     feature_dim: int
+    image_channels: int
 
     def reset(self, episode: Any) -> MetaObservation: ...
 
     def step(self, action: int, answer: int | None = None) -> tuple[MetaObservation, float, bool, dict]:
-        """`answer` (an index into network.ANSWERS) is used only if the episode ends at this step.
+        """`answer` (an index into the task's answers) is used only if the episode ends at this step.
         `info` holds "primitive_steps" (primitive actions this step took) and, when `done`,
         "outcome" (an EpisodeJudgement)."""
         ...

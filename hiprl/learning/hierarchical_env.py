@@ -5,7 +5,7 @@ Planner, Explorer, Scanner, Stopper; an ablation drops one). The Planner plans
 and acts until its goal holds or is impossible (or the episode's budget is
 spent); the Explorer goes somewhere new and looks; the Scanner turns around at
 three horizons looking every 90 degrees; the Stopper ends the episode, with
-the answer head's answer for IQA. An episode also ends when the primitive
+the answer head's answer for IQA and EQA. An episode also ends when the primitive
 action budget or the hierarchical step limit is spent, and is judged the same
 way (the answer given with the last decision, or whether the VSP goal holds).
 
@@ -27,7 +27,6 @@ from hiprl.controllers.scanner import Scanner
 from hiprl.errors import ConfigError
 from hiprl.learning.environment import MetaObservation
 from hiprl.learning.kitchen_env import EpisodeConfig, KitchenEpisodeEnv
-from hiprl.learning.network import ANSWERS
 from hiprl.perception import Detector
 from hiprl.planning import Planner
 
@@ -56,21 +55,21 @@ class HierarchicalConfig:
         if self.max_hierarchical_steps < 1:
             raise ConfigError(f"max_hierarchical_steps={self.max_hierarchical_steps}: must be at least 1")
 
-    @property
-    def feature_dim(self) -> int:
-        # last controller, how often each ran, last status (+ other), the Answerer's reading, 3 scalars
-        return 2 * len(self.controllers) + len(STATUSES) + 1 + len(ANSWERS) + 3
+    def feature_dim(self, answer_count: int) -> int:
+        """The feature vector's length for a task with `answer_count` answers: last controller,
+        how often each ran, last status (+ other), the Answerer's reading, 3 scalars."""
+        return 2 * len(self.controllers) + len(STATUSES) + 1 + answer_count + 3
 
 
 class HierarchicalEnv(KitchenEpisodeEnv):
     """`reset(episode) -> observation`; `step(controller, answer) -> observation, reward, done, info`."""
 
     def __init__(self, simulator_for: Callable[[str], Any], detector: Detector, navigation: NavigationConfig,
-                 planner: Planner, config: HierarchicalConfig = HierarchicalConfig()) -> None:
-        super().__init__(simulator_for, detector, navigation, planner, config.episode)
+                 planner: Planner, config: HierarchicalConfig = HierarchicalConfig(), task: str = "iqa") -> None:
+        super().__init__(simulator_for, detector, navigation, planner, config.episode, task)
         self.hierarchy = config
         self.actions = config.controllers
-        self.feature_dim = config.feature_dim
+        self.feature_dim = config.feature_dim(len(self.interface.answers))
 
     def reset(self, episode: Any) -> MetaObservation:
         self.start(episode)

@@ -6,8 +6,9 @@ choice among the four direct controllers ends a VSP episode with success about
 one time in twenty, and stopping at once is a local optimum it falls into
 easily. The scripted sequence below is what the hierarchy does with no learning
 at all: Scanner, Planner, then up to `rounds` rounds of Explorer, Scanner,
-Planner while the Planner has not reached its goal, then the Stopper (for IQA
-with the rule-based Answerer's reading). Cloning it (`imitation.episodes > 0`
+Planner while the Planner has not reached its goal (on EQA: or the Answerer has
+no answer yet), then the Stopper (for IQA and EQA with the rule-based Answerer's
+reading). Cloning it (`imitation.episodes > 0`
 in the training settings) gives A3C a policy that already succeeds, the way
 EQA's navigator is pretrained by imitation before its policy-gradient stage.
 With `imitation.episodes: 0` (the default) `mode=train` is the paper's A3C alone.
@@ -29,7 +30,7 @@ from tqdm import tqdm
 from hiprl.errors import ConfigError
 from hiprl.learning.a3c import discounted_returns
 from hiprl.learning.environment import EnvironmentFactory, EpisodeJudgement, MetaObservation
-from hiprl.learning.network import ANSWERS, MetaControllerNetwork, answer_loss, observation_inputs
+from hiprl.learning.network import MetaControllerNetwork, answer_loss, observation_inputs
 from hiprl.learning.policy import Decision, DecisionMaker
 from hiprl.learning.vocabulary import Vocabulary
 
@@ -62,14 +63,19 @@ class ScriptedMetaController:
         self.position = 0
 
     def act(self, observation: MetaObservation) -> Decision:
-        answer = int(self.env.answerer_reading().argmax()) if self.env.is_iqa else None
+        reading = self.env.answerer_reading()
+        answer = int(reading.argmax()) if self.env.has_question else None
         goal_reached = self.env.last_controller == "planner" and self.env.last_status == "goal_reached"
-        if goal_reached or self.position >= len(self.sequence):
+        # EQA's goal also holds once every doorway seen was looked through: without an answer
+        # from the Answerer that is no reason to stop (an IQA question always has one).
+        answerable = not self.env.has_question or bool(reading.any())
+        if (goal_reached and answerable) or self.position >= len(self.sequence):
             name = "stopper"
         else:
             name = self.sequence[self.position]
             self.position += 1
-        return Decision(self.actions.index(name), name, answer, ANSWERS[answer] if answer is not None else None)
+        answers = self.env.interface.answers
+        return Decision(self.actions.index(name), name, answer, answers[answer] if answer is not None else None)
 
 
 @dataclass

@@ -1,6 +1,7 @@
 """What HIP-RL's hierarchical environment and Learning Only's primitive one share:
-an episode of the kitchen wired to the knowledge state and the direct
-controllers, the network's view of it, how an episode is judged, and the
+an episode of a kitchen (IQA, VSP) or a house (EQA) wired to the knowledge state
+and the direct controllers, the network's view of it (shaped by the task's
+interface, hiprl.learning.task_interface), how an episode is judged, and the
 factory that builds environments in training workers and deals out episodes.
 """
 
@@ -18,32 +19,46 @@ from hiprl.controllers.agents import EpisodeControllers
 from hiprl.controllers.answerer import answer as rule_based_answer
 from hiprl.controllers.navigator import NavigationConfig
 from hiprl.errors import ConfigError
-from hiprl.knowledge import FREE, OBJECT_MAP_CLASSES, object_map
+from hiprl.knowledge import FREE, Box3D, object_map
 from hiprl.learning.environment import EpisodeJudgement, MetaObservation, RewardConfig
-from hiprl.learning.network import ANSWERS
-from hiprl.perception import Detector
+from hiprl.learning.task_interface import EXTRA_CHANNELS, TaskInterface, task_interface
+from hiprl.perception import Detection, Detector
+from hiprl.perception.geometry import Intrinsics, project
 from hiprl.planning import DOMAIN_PATH, Planner, load_domain
+from hiprl.sim.types import AgentPose
 
-#: Channels added to the knowledge state's object map: known free space, cells seen
-#: at a detection, cells stood on, the agent's cell.
-EXTRA_CHANNELS: tuple[str, ...] = ("free", "seen", "visited", "agent")
-MAP_CHANNELS = len(OBJECT_MAP_CLASSES) + len(EXTRA_CHANNELS)
+#: The kitchens' object map channels (IQA and VSP); EQA's: task_interface("eqa").map_channels.
+MAP_CHANNELS = task_interface("iqa").map_channels
 #: Rooms whose simulator a training environment keeps built: all of a split (rebuilding one costs
 #: 0.33 s, more than a hierarchical step).
 SIMULATORS_KEPT = 30
 
 
-def answer_index(value: bool | int) -> int:
-    """The answer head's class of an IQA answer (bool for yes/no, 0..3 for counts)."""
-    if isinstance(value, bool):  # before int: a bool is an int
-        return ANSWERS.index("yes" if value else "no")
-    return ANSWERS.index(str(int(value)))
+def subject_mask(detections: list[Detection], subject_class: str, pose: AgentPose, intrinsics: Intrinsics,
+                 camera_shape: tuple[int, int], size: int) -> np.ndarray:
+    """(size, size) uint8, 255 inside the image rectangle of each detection of `subject_class`:
+    its 3D box's corners in front of the camera projected into the view (a camera of
+    `camera_shape` rows x columns, scaled to `size`), the box-filled mask the paper's
+    authors fed their IQA Stopper. A detector's own output only: no simulator masks."""
+    mask = np.zeros((size, size), dtype=np.uint8)
+    rows_scale, cols_scale = size / camera_shape[0], size / camera_shape[1]
+    for detection in detections:
+        if detection.object_class != subject_class:
+            continue
+        rows, cols, depth = project(_corners(detection.box), pose, intrinsics)
+        front = depth > 1e-3
+        if not front.any():
+            continue
+        top, bottom = int(np.floor(rows[front].min() * rows_scale)), int(np.ceil(rows[front].max() * rows_scale))
+        left, right = int(np.floor(cols[front].min() * cols_scale)), int(np.ceil(cols[front].max() * cols_scale))
+        mask[max(top, 0):min(bottom + 1, size), max(left, 0):min(right + 1, size)] = 255
+    return mask
 
 
-def answer_value(index: int) -> bool | int:
-    """The IQA answer of an answer-head class."""
-    name = ANSWERS[index]
-    return name == "yes" if name in ("yes", "no") else int(name)
+def _corners(box: Box3D) -> np.ndarray:
+    low, high = np.asarray(box.min, dtype=float), np.asarray(box.max, dtype=float)
+    return np.array([[(low, high)[i][0], (low, high)[j][1], (low, high)[k][2]]
+                     for i in (0, 1) for j in (0, 1) for k in (0, 1)])
 
 
 @dataclass(frozen=True)
@@ -67,18 +82,21 @@ class EpisodeConfig:
 
 
 class KitchenEpisodeEnv:
-    """The part of an environment that runs a kitchen episode and shows it to the network.
+    """The part of an environment that runs an episode and shows it to the network.
 
-    `simulator_for(scene)` gives a room's simulator (training keeps one per room; evaluation
-    hands in the runner's). Episodes are the tasks package's IQA or VSP episodes.
+    `simulator_for(scene)` gives a room's (or house's) simulator (training keeps one per
+    scene; evaluation hands in the runner's). Episodes are the tasks package's IQA, VSP or
+    EQA episodes, of `task`, whose interface fixes the map's classes, the answers and the
+    image's channels.
     """
 
-    map_channels = MAP_CHANNELS
-
     def __init__(self, simulator_for: Callable[[str], Any], detector: Detector, navigation: NavigationConfig,
-                 planner: Planner, config: EpisodeConfig) -> None:
+                 planner: Planner, config: EpisodeConfig, task: str = "iqa") -> None:
         self.simulator_for, self.detector, self.navigation, self.planner = simulator_for, detector, navigation, planner
         self.config = config
+        self.interface: TaskInterface = task_interface(task)
+        self.map_channels = self.interface.map_channels
+        self.image_channels = self.interface.image_channels
         self.domain_text = load_domain(DOMAIN_PATH)
         self.run: EpisodeControllers | None = None
 
@@ -96,12 +114,12 @@ class KitchenEpisodeEnv:
         self.run.observer.look()  # the detector sees the first view, as Planner Only's does
 
     @property
-    def is_iqa(self) -> bool:
+    def has_question(self) -> bool:
         return hasattr(self.episode, "question")
 
     @property
     def text(self) -> str:
-        return self.episode.question if self.is_iqa else self.episode.task
+        return self.episode.question if self.has_question else self.episode.task
 
     def observation(self, features: np.ndarray) -> MetaObservation:
         return MetaObservation(self.object_map(), self.text, self.image(), features)
@@ -118,32 +136,41 @@ class KitchenEpisodeEnv:
         here = self.run.actor.pose.cell
         if space.frame.contains(here):
             extra[3][space.frame.index(here)] = 1.0
-        return np.concatenate([object_map(view), extra])
+        return np.concatenate([object_map(view, self.interface.map_classes), extra])
 
     def image(self) -> np.ndarray:
+        """The current view at the network's size: RGB, and EQA's subject mask as a fourth channel."""
         rgb = self.run.actor.observe(("rgb",)).rgb
+        camera_shape = rgb.shape[:2]
         size = self.config.image_size
         if rgb.shape[:2] != (size, size):
             rgb = np.array(Image.fromarray(rgb).resize((size, size), Image.BILINEAR))
-        return rgb
+        if not self.interface.subject_mask:
+            return rgb
+        # The last look's detections, if nothing was done since (controllers end on a look).
+        detections = self.run.observer.detections_in_view() or []
+        mask = subject_mask(detections, self.run.goal.object_class, self.run.actor.pose,
+                            self.run.navigator.intrinsics, camera_shape, size)
+        return np.concatenate([rgb, mask[:, :, None]], axis=2)
 
     def answerer_reading(self) -> np.ndarray:
         """One-hot of the rule-based Answerer's answer from the knowledge state (zeros for VSP):
         the detector's tally that the paper hands its Stopper."""
-        reading = np.zeros(len(ANSWERS), dtype=np.float32)
+        reading = np.zeros(len(self.interface.answers), dtype=np.float32)
         answered = rule_based_answer(self.run.knowledge.view, self.run.goal)
         if answered is not None:
-            reading[answer_index(answered)] = 1.0
+            reading[self.interface.answer_index(answered)] = 1.0
         return reading
 
     def judge(self, answer: int | None, learner_steps: int, ended_by: str) -> EpisodeJudgement:
-        """IQA: the answer given is the true one; VSP: the task's goal holds in the true scene."""
+        """IQA, EQA: the answer given is the true one; VSP: the task's goal holds in the true scene."""
         common = {"primitive_steps": self.run.actor.steps, "learner_steps": learner_steps, "ended_by": ended_by,
                   "details": {"trace": list(self.run.trace)}}
-        if self.is_iqa:
-            truth = answer_index(self.episode.answer)
-            return EpisodeJudgement(success=answer == truth, answer=ANSWERS[answer] if answer is not None else None,
-                                  true_answer=truth, **common)
+        if self.has_question:
+            answers = self.interface.answers
+            truth = self.interface.answer_index(self.episode.answer)
+            return EpisodeJudgement(success=answer == truth, answer=answers[answer] if answer is not None else None,
+                                    true_answer=truth, **common)
         from hiprl.tasks.vsp import vsp_success
 
         return EpisodeJudgement(success=vsp_success(self.episode, self.sim.metadata()), **common)

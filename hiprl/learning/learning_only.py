@@ -24,7 +24,6 @@ import numpy as np
 from hiprl.controllers.navigator import NavigationConfig
 from hiprl.learning.environment import MetaObservation
 from hiprl.learning.kitchen_env import EpisodeConfig, KitchenEpisodeEnv
-from hiprl.learning.network import ANSWERS
 from hiprl.perception import Detector
 from hiprl.planning import Planner
 from hiprl.sim.types import ACTIONS, INTERACTION_ACTIONS, ObjectState, SceneMetadata
@@ -44,10 +43,10 @@ class LearningOnlyConfig:
     episode: EpisodeConfig = field(default_factory=lambda: EpisodeConfig(max_steps=500))
     shaping: ShapingConfig = field(default_factory=ShapingConfig)
 
-    @property
-    def feature_dim(self) -> int:
-        # last action, whether it succeeded, the Answerer's reading, budget used, holding something
-        return len(PRIMITIVE_ACTIONS) + 1 + len(ANSWERS) + 2
+    def feature_dim(self, answer_count: int) -> int:
+        """The feature vector's length for a task with `answer_count` answers: last action,
+        whether it succeeded, the Answerer's reading, budget used, holding something."""
+        return len(PRIMITIVE_ACTIONS) + 1 + answer_count + 2
 
 
 def interaction_target(action: str, metadata: SceneMetadata) -> ObjectState | None:
@@ -72,10 +71,10 @@ class LearningOnlyEnv(KitchenEpisodeEnv):
     actions = PRIMITIVE_ACTIONS
 
     def __init__(self, simulator_for: Callable[[str], Any], detector: Detector, navigation: NavigationConfig,
-                 planner: Planner, config: LearningOnlyConfig = LearningOnlyConfig()) -> None:
-        super().__init__(simulator_for, detector, navigation, planner, config.episode)
+                 planner: Planner, config: LearningOnlyConfig = LearningOnlyConfig(), task: str = "iqa") -> None:
+        super().__init__(simulator_for, detector, navigation, planner, config.episode, task)
         self.shaping = config.shaping
-        self.feature_dim = config.feature_dim
+        self.feature_dim = config.feature_dim(len(self.interface.answers))
 
     def reset(self, episode: Any) -> MetaObservation:
         self.start(episode)

@@ -1,16 +1,18 @@
 """The Meta-Controller network (the paper's network figure).
 
-Two branches, both conditioned on the question (IQA) or task (VSP) embedding:
+Two branches, both conditioned on the question (IQA, EQA) or task (VSP) embedding:
 - object map: the embedding tiled over the top-down detected-object map,
   several convolutions, then a spatial *sum* (no attention, so counts survive);
-- image: small CNN features of the current image with the embedding tiled
+- image: small CNN features of the current image (RGB, and for EQA a mask of
+  the question's subject in view) with the embedding tiled
   over them, a question-conditioned spatial attention, then a GRU for
   temporal context (the object map is additive and needs none).
 Both feed one fully connected layer (with the question embedding and the
 controllers' report: last controller and status, the rule-based Answerer's
 reading of the map, budget used) with heads for the policy (over the
 configured actions: direct controllers, or primitive actions for Learning
-Only), the value and, for IQA, the answer.
+Only), the value and, for IQA and EQA, the answer (over the task's answers:
+hiprl.learning.task_interface).
 """
 
 from __future__ import annotations
@@ -25,10 +27,11 @@ from torch.nn import functional as F
 
 from hiprl.errors import ConfigError
 from hiprl.learning.environment import LearningEnv, MetaObservation
+from hiprl.learning.task_interface import IQA_ANSWERS
 from hiprl.learning.vocabulary import Vocabulary
 
-#: The answer head's classes for IQA: yes/no questions and counts 0..3.
-ANSWERS: tuple[str, ...] = ("no", "yes", "0", "1", "2", "3")
+#: The answer head's classes for IQA: yes/no questions and counts 0..3 (EQA's: its task interface).
+ANSWERS: tuple[str, ...] = IQA_ANSWERS
 
 
 @dataclass(frozen=True)
@@ -36,9 +39,11 @@ class NetworkConfig:
     actions: tuple[str, ...]  # what the policy head chooses between
     vocabulary_size: int
     map_channels: int  # channels of the detected-object map
-    answer_head: bool  # IQA: True; VSP: False
+    answer_head: bool  # IQA, EQA: True; VSP: False
     feature_dim: int = 0  # length of the observation's feature vector, fed to the FC layer
-    image_size: int = 64  # the image is image_size x image_size RGB
+    image_size: int = 64  # the image is image_size x image_size
+    answers: tuple[str, ...] = ANSWERS  # the answer head's classes (the task's)
+    image_channels: int = 3  # RGB, plus EQA's subject mask
     word_dim: int = 32
     text_dim: int = 64  # question/task embedding (GRU over words)
     map_conv_channels: tuple[int, ...] = (32, 32, 64)
@@ -58,12 +63,13 @@ class NetworkConfig:
 
     def mismatch(self, env: LearningEnv) -> str | None:
         """What an environment offers differently from what this network reads, or None."""
-        offered = (tuple(env.actions), env.map_channels, env.feature_dim)
-        expected = (self.actions, self.map_channels, self.feature_dim)
+        offered = (tuple(env.actions), env.map_channels, env.feature_dim, env.image_channels)
+        expected = (self.actions, self.map_channels, self.feature_dim, self.image_channels)
         if offered == expected:
             return None
-        return (f"actions {list(offered[0])}, {offered[1]} map channels and {offered[2]} features, where the "
-                f"network has actions {list(expected[0])}, {expected[1]} map channels and {expected[2]} features")
+        return (f"actions {list(offered[0])}, {offered[1]} map channels, {offered[2]} features and {offered[3]} "
+                f"image channels, where the network has actions {list(expected[0])}, {expected[1]} map channels, "
+                f"{expected[2]} features and {expected[3]} image channels")
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -80,14 +86,14 @@ class Inputs(NamedTuple):
     object_map: torch.Tensor  # (B, C, H, W) float
     tokens: torch.Tensor  # (B, L) int64, padded with 0
     token_counts: torch.Tensor  # (B,) int64, >= 1
-    image: torch.Tensor  # (B, 3, S, S) float in [0, 1]
+    image: torch.Tensor  # (B, image_channels, S, S) float in [0, 1]
     features: torch.Tensor  # (B, F) float
 
 
 class Outputs(NamedTuple):
     policy_logits: torch.Tensor  # (B, len(actions))
     value: torch.Tensor  # (B,)
-    answer_logits: torch.Tensor | None  # (B, len(ANSWERS)) or None without an answer head
+    answer_logits: torch.Tensor | None  # (B, len(answers)) or None without an answer head
     hidden: torch.Tensor  # (B, image_gru_dim): the image GRU's state for the next step
 
 
@@ -126,7 +132,7 @@ class MetaControllerNetwork(nn.Module):
 
         self.map_convs = _conv_stack(c.map_channels + c.text_dim, c.map_conv_channels, kernel=3, stride=1)
 
-        self.image_convs = _conv_stack(3, c.image_conv_channels, kernel=3, stride=2)
+        self.image_convs = _conv_stack(c.image_channels, c.image_conv_channels, kernel=3, stride=2)
         image_features = c.image_conv_channels[-1]
         self.attention = nn.Sequential(
             nn.Conv2d(image_features + c.text_dim, c.attention_dim, 1), nn.ELU(), nn.Conv2d(c.attention_dim, 1, 1)
@@ -136,7 +142,7 @@ class MetaControllerNetwork(nn.Module):
         self.fc = nn.Linear(c.map_conv_channels[-1] + c.image_gru_dim + c.text_dim + c.feature_dim, c.hidden_dim)
         self.policy_head = nn.Linear(c.hidden_dim, len(c.actions))
         self.value_head = nn.Linear(c.hidden_dim, 1)
-        self.answer_head = nn.Linear(c.hidden_dim, len(ANSWERS)) if c.answer_head else None
+        self.answer_head = nn.Linear(c.hidden_dim, len(c.answers)) if c.answer_head else None
 
     def initial_hidden(self, batch: int = 1) -> torch.Tensor:
         return torch.zeros(batch, self.config.image_gru_dim)

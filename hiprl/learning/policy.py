@@ -11,7 +11,7 @@ import torch
 from hiprl.errors import ConfigError
 from hiprl.learning.checkpoint import load_checkpoint, train_command
 from hiprl.learning.environment import EpisodeJudgement, LearningEnv, MetaObservation
-from hiprl.learning.network import ANSWERS, MetaControllerNetwork, NetworkConfig, observation_inputs
+from hiprl.learning.network import MetaControllerNetwork, NetworkConfig, observation_inputs
 from hiprl.learning.vocabulary import Vocabulary
 
 
@@ -19,7 +19,7 @@ from hiprl.learning.vocabulary import Vocabulary
 class Decision:
     action: int
     action_name: str
-    answer: int | None  # index into ANSWERS (IQA), else None
+    answer: int | None  # index into the network's answers (IQA, EQA), else None
     answer_name: str | None
 
 
@@ -66,7 +66,8 @@ class Policy:
         else:
             action = int(torch.multinomial(probabilities, 1, generator=self.generator))
         answer = int(out.answer_logits[0].argmax()) if out.answer_logits is not None else None
-        return Decision(action, self.actions[action], answer, ANSWERS[answer] if answer is not None else None)
+        return Decision(action, self.actions[action], answer,
+                        self.config.answers[answer] if answer is not None else None)
 
 
 def policy_from_checkpoint(contents: dict[str, Any], greedy: bool = True, seed: int = 0) -> Policy:

@@ -30,10 +30,11 @@ from hiprl.learning.a3c import A3CConfig, TrainingResult, train
 from hiprl.learning.checkpoint import CHECKPOINT_NAME, FORMAT
 from hiprl.learning.hierarchical_env import HierarchicalConfig, HierarchicalEnv
 from hiprl.learning.imitation import ImitationConfig, warm_start
-from hiprl.learning.kitchen_env import MAP_CHANNELS, KitchenFactory
+from hiprl.learning.kitchen_env import KitchenFactory
 from hiprl.learning.learning_only import LearningOnlyConfig, LearningOnlyEnv
 from hiprl.learning.network import MetaControllerNetwork, NetworkConfig
-from hiprl.learning.vocabulary import default_vocabulary
+from hiprl.learning.task_interface import task_interface
+from hiprl.learning.vocabulary import task_vocabulary
 from hiprl.perception import Detector
 from hiprl.planning import Planner
 from hiprl.resources import CONF_DIR
@@ -46,7 +47,8 @@ KINDS: dict[str, tuple[type, type]] = {  # controller -> (environment config, en
     "learning_only": (LearningOnlyConfig, LearningOnlyEnv),
 }
 SECTIONS = ("a3c", "network", "environment", "imitation", "episodes")
-_NETWORK_DERIVED = ("actions", "vocabulary_size", "map_channels", "answer_head", "feature_dim", "image_size")
+_NETWORK_DERIVED = ("actions", "vocabulary_size", "map_channels", "answer_head", "feature_dim", "image_size",
+                    "answers", "image_channels")
 
 
 @dataclass(frozen=True)
@@ -91,11 +93,12 @@ class TrainingSettings:
         )
 
     def network_config(self, task: str) -> NetworkConfig:
-        env = self.environment
+        env, interface = self.environment, task_interface(task)
         actions = env.controllers if isinstance(env, HierarchicalConfig) else LearningOnlyEnv.actions
-        return NetworkConfig(actions=tuple(actions), vocabulary_size=len(default_vocabulary()),
-                             map_channels=MAP_CHANNELS, answer_head=task == "iqa", feature_dim=env.feature_dim,
-                             image_size=env.episode.image_size, **self.network)
+        return NetworkConfig(actions=tuple(actions), vocabulary_size=len(task_vocabulary(task)),
+                             map_channels=interface.map_channels, answer_head=interface.answer_head,
+                             feature_dim=env.feature_dim(len(interface.answers)), image_size=env.episode.image_size,
+                             answers=interface.answers, image_channels=interface.image_channels, **self.network)
 
 
 def _training_episodes(task: Any, count: int, seed: int) -> list:
@@ -113,7 +116,7 @@ def train_controller(settings: TrainingSettings, task: Any, make_simulator: Call
     environment_type = KINDS[settings.kind][1]
     factory = KitchenFactory(
         make_env_around=functools.partial(environment_type, detector=perception, navigation=navigation,
-                                          planner=planner, config=settings.environment),
+                                          planner=planner, config=settings.environment, task=task.name),
         make_simulator=make_simulator,
         episodes=functools.partial(_training_episodes, task),
         workers=settings.a3c.workers,
@@ -123,7 +126,7 @@ def train_controller(settings: TrainingSettings, task: Any, make_simulator: Call
     metadata = {"settings": json.loads(json.dumps(dataclasses.asdict(settings), default=str)),
                 "navigation": navigation.mode, "perception": type(perception).__name__}
     network_config = settings.network_config(task.name)
-    vocabulary = default_vocabulary()
+    vocabulary = task_vocabulary(task.name)
     run_dir = Path(run_dir)
     fresh = resume_from is None and not (run_dir / CHECKPOINT_NAME).is_file()
     initial_weights = None

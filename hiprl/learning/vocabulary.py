@@ -1,8 +1,9 @@
 """The word vocabulary the Meta-Controller reads questions and tasks with.
 
-Built deterministically from the words of IQUAD's shipped training questions,
-the ontology's class words and the VSP task phrasing, so every run builds the
-same one. A checkpoint stores its vocabulary, so a trained network keeps
+Built deterministically, so every run builds the same one: for the kitchens'
+tasks from the words of IQUAD's shipped training questions, the ontology's
+class words and the VSP task phrasing; for EQA from every question its
+templates can ask. A checkpoint stores its vocabulary, so a trained network keeps
 reading text the way it was trained even if the data files change later.
 """
 
@@ -67,3 +68,16 @@ def default_vocabulary() -> Vocabulary:
             for row in csv.DictReader(stream):
                 words.update(tokenize(row["question"]))
     return Vocabulary((PAD, UNKNOWN) + tuple(sorted(words)))
+
+
+@lru_cache(maxsize=1)
+def eqa_vocabulary() -> Vocabulary:
+    from hiprl.tasks.eqa import question_texts
+
+    words = {word for text in question_texts() for word in tokenize(text)}
+    return Vocabulary((PAD, UNKNOWN) + tuple(sorted(words)))
+
+
+def task_vocabulary(task: str) -> Vocabulary:
+    """The vocabulary a new network for `task` reads its text with (EQA's own; the kitchens' one)."""
+    return eqa_vocabulary() if task == "eqa" else default_vocabulary()

@@ -248,6 +248,11 @@ def _questions_by_text() -> dict[str, EQAQuestion]:
     return table
 
 
+def question_texts() -> tuple[str, ...]:
+    """Every question EQA's templates can ask, in a fixed order."""
+    return tuple(meaning.text for meaning in _questions_by_text().values())
+
+
 def parse_question(text: str) -> EQAQuestion:
     """Type, object class, room type (None where none) and relation of an EQA question."""
     meaning = _questions_by_text().get(_normalise(text))

@@ -23,6 +23,7 @@ class BanditEnv:
     actions = ("left", "right")
     map_channels = 2
     feature_dim = 0
+    image_channels = 3
 
     def __init__(self, length: int = 1, rewards: RewardConfig | None = None) -> None:
         self.length, self.rewards = length, rewards or RewardConfig()

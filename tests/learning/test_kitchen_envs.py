@@ -18,7 +18,8 @@ from hiprl.controllers import NavigationConfig
 from hiprl.errors import ConfigError
 from hiprl.learning.environment import RewardConfig
 from hiprl.learning.hierarchical_env import HierarchicalConfig, HierarchicalEnv
-from hiprl.learning.kitchen_env import MAP_CHANNELS, EpisodeConfig, answer_index, answer_value
+from hiprl.learning.kitchen_env import MAP_CHANNELS, EpisodeConfig
+from hiprl.learning.task_interface import task_interface
 from hiprl.learning.network import ANSWERS
 from hiprl.perception import GroundTruthDetector
 from hiprl.planning import get_planner
@@ -108,9 +109,12 @@ def test_an_ablation_drops_a_controller():
 
 
 def test_answers_round_trip_through_the_answer_head_classes():
+    iqa, eqa = task_interface("iqa"), task_interface("eqa")
     for value in (True, False, 0, 1, 2, 3):
-        assert answer_value(answer_index(value)) == value
-        assert type(answer_value(answer_index(value))) is type(value)
+        assert iqa.answer_value(iqa.answer_index(value)) == value
+        assert type(iqa.answer_value(iqa.answer_index(value))) is type(value)
+    for value in ("red", "kitchen", "sofa"):  # a colour, a room type, a furniture class
+        assert eqa.answer_value(eqa.answer_index(value)) == value
 
 
 COUNTER = next(r for r in load_layout(SCENE).receptacles if r.iquad_type == "TableTop" and r.capacity > 0
