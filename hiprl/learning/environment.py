@@ -23,6 +23,7 @@ class MetaObservation:
     text: str  # the question (IQA, EQA) or task (VSP); the learner encodes it with its vocabulary
     image: np.ndarray  # (S, S, C) uint8: the current view (RGB; EQA adds its subject mask, 0 or 255)
     features: np.ndarray  # (F,) float32: what the controllers report (last status, the Answerer's reading, ...)
+    answer_reading: np.ndarray | None = None  # (answers,) float32: the Answerer's one-hot, for the answer head
 
 
 @dataclass(frozen=True)

@@ -122,7 +122,7 @@ class KitchenEpisodeEnv:
         return self.episode.question if self.has_question else self.episode.task
 
     def observation(self, features: np.ndarray) -> MetaObservation:
-        return MetaObservation(self.object_map(), self.text, self.image(), features)
+        return MetaObservation(self.object_map(), self.text, self.image(), features, self.answerer_reading())
 
     def object_map(self) -> np.ndarray:
         view = self.run.knowledge.view

@@ -44,6 +44,8 @@ class NetworkConfig:
     image_size: int = 64  # the image is image_size x image_size
     answers: tuple[str, ...] = ANSWERS  # the answer head's classes (the task's)
     image_channels: int = 3  # RGB, plus EQA's subject mask
+    reading_skip: bool = False  # add the Answerer's reading to the answer logits, times a learned gain
+    reading_gain: float = 4.0  # that gain's starting value: the reading's answer starts far ahead
     word_dim: int = 32
     text_dim: int = 64  # question/task embedding (GRU over words)
     map_conv_channels: tuple[int, ...] = (32, 32, 64)
@@ -88,6 +90,7 @@ class Inputs(NamedTuple):
     token_counts: torch.Tensor  # (B,) int64, >= 1
     image: torch.Tensor  # (B, image_channels, S, S) float in [0, 1]
     features: torch.Tensor  # (B, F) float
+    answer_reading: torch.Tensor | None = None  # (B, len(answers)) float: the Answerer's one-hot
 
 
 class Outputs(NamedTuple):
@@ -107,6 +110,8 @@ def observation_inputs(observation: MetaObservation, vocabulary: Vocabulary, dev
         token_counts=torch.tensor([tokens.shape[1]], dtype=torch.int64),
         image=(image.float() / 255.0).to(device),
         features=torch.as_tensor(np.asarray(observation.features, dtype=np.float32)).unsqueeze(0).to(device),
+        answer_reading=None if observation.answer_reading is None else
+        torch.as_tensor(np.asarray(observation.answer_reading, dtype=np.float32)).unsqueeze(0).to(device),
     )
 
 
@@ -143,6 +148,8 @@ class MetaControllerNetwork(nn.Module):
         self.policy_head = nn.Linear(c.hidden_dim, len(c.actions))
         self.value_head = nn.Linear(c.hidden_dim, 1)
         self.answer_head = nn.Linear(c.hidden_dim, len(c.answers)) if c.answer_head else None
+        if c.answer_head and c.reading_skip:
+            self.reading_gain = nn.Parameter(torch.tensor(float(c.reading_gain)))
 
     def initial_hidden(self, batch: int = 1) -> torch.Tensor:
         return torch.zeros(batch, self.config.image_gru_dim)
@@ -168,10 +175,15 @@ class MetaControllerNetwork(nn.Module):
         hidden = self.image_gru(attended, hidden)
 
         features = F.elu(self.fc(torch.cat([map_vector, hidden, text, inputs.features], dim=1)))
+        answer_logits = self.answer_head(features) if self.answer_head is not None else None
+        if answer_logits is not None and self.config.reading_skip:
+            if inputs.answer_reading is None:
+                raise ValueError("this network adds the Answerer's reading to its answers: the observation has none")
+            answer_logits = answer_logits + self.reading_gain * inputs.answer_reading
         return Outputs(
             policy_logits=self.policy_head(features),
             value=self.value_head(features).squeeze(1),
-            answer_logits=self.answer_head(features) if self.answer_head is not None else None,
+            answer_logits=answer_logits,
             hidden=hidden,
         )
 

@@ -12,6 +12,12 @@ network is built around, so they are fixed per task before any episode runs:
 - EQA's extra image channel, the paper's Stopper input for EQA: where the
   current view shows the question's subject (the detections of its class,
   their 3D boxes projected into the image).
+
+EQA's answer head also reads the rule-based Answerer's answer directly (a
+skip into its logits): with 58 classes and one answer-labelled state an
+episode, learning to copy it through the network takes more episodes than a
+warm start has (measured: 45.5% on 200 unseen questions without the skip,
+where the scripted teacher answers 84.5%).
 """
 
 from __future__ import annotations
@@ -36,6 +42,9 @@ class TaskInterface:
     answers: tuple[str, ...]  # the answer head's classes and the Answerer reading's slots
     answer_head: bool  # whether the network answers (IQA, EQA) or only acts (VSP)
     subject_mask: bool = False  # EQA: a fourth image channel marks the question's subject in view
+    # EQA: the Answerer's reading is added to the answer head's logits (learned gain), so the
+    # Stopper starts from the detector's answer among 58 classes instead of learning to copy it.
+    reading_skip: bool = False
 
     @property
     def map_classes(self) -> tuple[str, ...]:
@@ -72,7 +81,7 @@ def task_interface(task: str) -> TaskInterface:
     if task == "eqa":
         from hiprl.tasks.eqa import ANSWER_VOCABULARY
 
-        return TaskInterface("eqa", EQA, ANSWER_VOCABULARY, answer_head=True, subject_mask=True)
+        return TaskInterface("eqa", EQA, ANSWER_VOCABULARY, answer_head=True, subject_mask=True, reading_skip=True)
     if task in ("iqa", "vsp"):
         return TaskInterface(task, IQUAD, IQA_ANSWERS, answer_head=task == "iqa")
     raise ValueError(f"no learning interface for task {task!r}; tasks: iqa, vsp, eqa")

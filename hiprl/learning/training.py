@@ -48,7 +48,7 @@ KINDS: dict[str, tuple[type, type]] = {  # controller -> (environment config, en
 }
 SECTIONS = ("a3c", "network", "environment", "imitation", "episodes")
 _NETWORK_DERIVED = ("actions", "vocabulary_size", "map_channels", "answer_head", "feature_dim", "image_size",
-                    "answers", "image_channels")
+                    "answers", "image_channels", "reading_skip")
 
 
 @dataclass(frozen=True)
@@ -98,7 +98,8 @@ class TrainingSettings:
         return NetworkConfig(actions=tuple(actions), vocabulary_size=len(task_vocabulary(task)),
                              map_channels=interface.map_channels, answer_head=interface.answer_head,
                              feature_dim=env.feature_dim(len(interface.answers)), image_size=env.episode.image_size,
-                             answers=interface.answers, image_channels=interface.image_channels, **self.network)
+                             answers=interface.answers, image_channels=interface.image_channels,
+                             reading_skip=interface.reading_skip, **self.network)
 
 
 def _training_episodes(task: Any, count: int, seed: int) -> list:

@@ -12,6 +12,7 @@ import torch
 
 from hiprl.controllers.navigator import NavigationConfig
 from hiprl.knowledge import Box3D
+from hiprl.learning.environment import MetaObservation
 from hiprl.learning.hierarchical_env import HierarchicalConfig, HierarchicalEnv
 from hiprl.learning.imitation import ScriptedMetaController
 from hiprl.learning.kitchen_env import subject_mask
@@ -78,18 +79,22 @@ def test_the_subject_mask_is_the_projected_box_of_the_subjects_detections_only()
 def test_an_eqa_network_reads_four_image_channels_and_answers_in_eqa_words():
     config = NetworkConfig(actions=("planner", "stopper"), vocabulary_size=len(eqa_vocabulary()),
                            map_channels=EQA.map_channels, answer_head=True, feature_dim=3, image_size=16,
-                           answers=EQA.answers, image_channels=EQA.image_channels)
+                           answers=EQA.answers, image_channels=EQA.image_channels, reading_skip=True)
+    torch.manual_seed(0)
     network = MetaControllerNetwork(config)
-    observation = SimpleNamespace(object_map=np.zeros((EQA.map_channels, 5, 5), np.float32),
-                                  text="what color is the sofa?", image=np.zeros((16, 16, 4), np.uint8),
-                                  features=np.zeros(3, np.float32))
+    reading = np.zeros(len(EQA.answers), np.float32)
+    reading[EQA.answer_index("red")] = 1.0
+    observation = MetaObservation(np.zeros((EQA.map_channels, 5, 5), np.float32), "what color is the sofa?",
+                                  np.zeros((16, 16, 4), np.uint8), np.zeros(3, np.float32), reading)
     out = network(observation_inputs(observation, eqa_vocabulary()), network.initial_hidden())
     assert out.answer_logits.shape == (1, len(ANSWER_VOCABULARY))
-    # A kitchen checkpoint's config, saved before answers and image channels were fields, reads as IQA's.
-    old = {key: value for key, value in config.to_dict().items() if key not in ("answers", "image_channels")}
+    # The Answerer's reading goes straight into the logits: an untrained Stopper already answers with it.
+    assert EQA.answers[int(out.answer_logits.argmax())] == "red"
+    # A kitchen checkpoint's config, saved before these fields, reads as IQA's: no skip, RGB only.
+    old = {key: value for key, value in config.to_dict().items()
+           if key not in ("answers", "image_channels", "reading_skip", "reading_gain")}
     assert NetworkConfig.from_dict(old).answers == task_interface("iqa").answers
-    assert NetworkConfig.from_dict(old).image_channels == 3
-    assert torch.is_tensor(out.value)
+    assert NetworkConfig.from_dict(old).image_channels == 3 and not NetworkConfig.from_dict(old).reading_skip
 
 
 def test_every_eqa_question_word_is_in_its_vocabulary():
