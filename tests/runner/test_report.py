@@ -36,11 +36,11 @@ def test_method_names_say_which_ground_truth_was_used() -> None:
     assert method_of(metrics("iqa", "planner_only", "gt", 0.7)) == "Planner Only with GT Detections and Nav"
 
 
-def test_iqa_and_vsp_of_a_method_share_a_row() -> None:
+def test_the_tasks_of_a_method_share_a_row() -> None:
     rows = table([metrics("iqa", "planner_only", "gt", 0.6807), metrics("vsp", "planner_only", "gt", 0.3172)])
     body = rows.splitlines()[2:]
     assert len(body) == 1
-    assert "68.07%" in body[0] and "31.72%" in body[0] and "200/200" in body[0]
+    assert "68.07%" in body[0] and "31.72%" in body[0] and "200/-/200" in body[0]  # IQA, no EQA run, VSP
 
 
 # ---------------------------------------------------------------- synthetic runs with episodes

@@ -68,21 +68,23 @@ def _cell(value: float | None, percent: bool = False) -> str:
 
 
 def table(runs: list[dict]) -> str:
-    """Markdown: one row per method (and split), IQA and VSP side by side."""
+    """Markdown: one row per method (and split), the tasks side by side in the paper's order."""
     rows: dict[tuple[str, str], dict[str, dict]] = defaultdict(dict)
     for metrics in runs:
         rows[(method_of(metrics), metrics["split"])][metrics["task"]] = metrics
-    lines = [
-        "| method | split | IQA accuracy | IQA length | IQA SSPL | VSP success | VSP length | VSP SSPL | episodes (IQA/VSP) |",
-        "|---|---|---|---|---|---|---|---|---|",
-    ]
+    header = ["method", "split"]
+    for task in PAPER_TASK_ORDER:
+        header += [f"{TASK_NAMES[task]} {SCORE[task]}", f"{TASK_NAMES[task]} length", f"{TASK_NAMES[task]} SSPL"]
+    lines = ["| " + " | ".join(header) + f" | episodes ({'/'.join(TASK_NAMES[t] for t in PAPER_TASK_ORDER)}) |",
+             "|" + "---|" * (len(header) + 1)]
     for (method, split), by_task in sorted(rows.items()):
-        iqa, vsp = by_task.get("iqa", {}), by_task.get("vsp", {})
-        lines.append(
-            f"| {method} | {split} | {_cell(iqa.get('accuracy'), True)} | {_cell(iqa.get('episode_length'))} | "
-            f"{_cell(iqa.get('sspl'))} | {_cell(vsp.get('success'), True)} | {_cell(vsp.get('episode_length'))} | "
-            f"{_cell(vsp.get('sspl'))} | {iqa.get('episodes', '-')}/{vsp.get('episodes', '-')} |"
-        )
+        cells = [method, split]
+        for task in PAPER_TASK_ORDER:
+            metrics = by_task.get(task, {})
+            cells += [_cell(metrics.get(SCORE[task]), True), _cell(metrics.get("episode_length")),
+                      _cell(metrics.get("sspl"))]
+        counts = "/".join(str(by_task.get(task, {}).get("episodes", "-")) for task in PAPER_TASK_ORDER)
+        lines.append("| " + " | ".join(cells) + f" | {counts} |")
     return "\n".join(lines)
 
 
