@@ -79,7 +79,7 @@ def test_eqa_brings_its_houses(tmp_path) -> None:
     assert "_target_: hiprl.tasks.task.EQATask" in result.stdout
     check_command_line(["task=eqa", "controller=planner_only"])
     for overrides, names in ((["controller=planner_only", "task.question_type=where"], "task.question_type"),
-                             ([], "mode=train task=eqa controller=hiprl")):  # no EQA checkpoint shipped yet
+                             (["controller=learning_only"], "mode=train task=eqa controller=learning_only")):
         result = run_hiprl("task=eqa", *overrides, "hydra.run.dir=" + str(tmp_path / "run"))
         lines = result.stderr.strip().splitlines()
         assert result.returncode == 2 and len(lines) == 1 and names in lines[0], result.stderr
