@@ -5,15 +5,15 @@
 #   python -m hiprl -m +experiment=paper_quick         # 3 episodes a job, a quick look
 #   python -m hiprl.runner.report outputs/paper        # report.md and figures/*.png
 #
-# 28 jobs (conf/experiment/paper_jobs/<task>/<job>.yaml), on IQA, VSP and EQA:
+# 30 jobs (conf/experiment/paper_jobs/<task>/<job>.yaml), on IQA, VSP and EQA:
 # - Table 1 (unseen rooms): Planner Only and HIP-RL with learned detections, with GT
 #   Detections, with GT Detections and Nav, and the Planner With Global Information;
 # - Table 2: HIP-RL and HIP-RL + GT Det on seen rooms (the unseen column is Table 1's);
 # - the bar chart: Learning Only, Planner Only, HIP-RL and Language Only (learned detections).
-# - EQA (unseen houses): the Planner With Global Information, Language Only and Planner Only
-#   with GT Detections, with and without GT Nav. Its other cells have no job yet: the learned
-#   detector knows IQUAD's classes, not EQA's, and HIP-RL and Learning Only are trained on the
-#   kitchens only (controller=hiprl refuses task=eqa).
+# - EQA (unseen houses): the Planner With Global Information, Language Only, and Planner Only
+#   and HIP-RL with GT Detections, with and without GT Nav. Its learned-detection cells have no
+#   job yet (the learned detector knows IQUAD's classes, not EQA's), nor Learning Only (no EQA
+#   checkpoint).
 # The paper's test sets: IQA 1920 unseen / 2400 seen questions, VSP 640 / 800 tasks, EQA 853
 # questions in unseen houses.
 #
@@ -68,7 +68,9 @@ hydra:
         eqa/unseen_reference,
         eqa/unseen_language_only,
         eqa/unseen_planner_only_gt_det,
-        eqa/unseen_planner_only_gt_det_nav
+        eqa/unseen_hiprl_gt_det,
+        eqa/unseen_planner_only_gt_det_nav,
+        eqa/unseen_hiprl_gt_det_nav
   callbacks:
     paper_sweep:
       _target_: hiprl.runner.paper.PaperSweep

@@ -22,7 +22,7 @@ from hiprl.runner.sweep import DONE_FILE, job_is_complete
 from hiprl.runner.validate import validate_config
 
 JOBS_DIR = CONF_DIR / "experiment" / "paper_jobs"
-JOBS = 28  # IQA 12, VSP 12, EQA 4
+JOBS = 30  # IQA 12, VSP 12, EQA 6
 # What each job is, from its name: <task>/<split>_<controller>[_<level>].
 LEVELS = {"learned": ("learned", "mapped"), "gt_det": ("gt", "mapped"), "gt_det_nav": ("gt", "gt")}
 
