@@ -19,8 +19,8 @@ from hiprl.errors import ConfigError
 from hiprl.learning.environment import RewardConfig
 from hiprl.learning.hierarchical_env import HierarchicalConfig, HierarchicalEnv
 from hiprl.learning.kitchen_env import MAP_CHANNELS, EpisodeConfig
-from hiprl.learning.task_interface import task_interface
 from hiprl.learning.network import ANSWERS
+from hiprl.learning.task_interface import task_interface
 from hiprl.perception import GroundTruthDetector
 from hiprl.planning import get_planner
 from hiprl.sim.layout import load_layout
