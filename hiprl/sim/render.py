@@ -137,6 +137,9 @@ class GLRenderer:
 
     def close(self) -> None:
         if self._gl is not None:
+            # Freeing deletes GL objects by id in whichever context is current: make it this
+            # one's, or another live simulator's textures and buffers go instead.
+            self._gl.make_current()
             self._context.free()
             self._gl.free()
             self._gl = None
