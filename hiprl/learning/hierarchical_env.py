@@ -79,7 +79,7 @@ class HierarchicalEnv(KitchenEpisodeEnv):
         self.invocations = dict.fromkeys(self.actions, 0)
         self.last_controller: str | None = None
         self.last_status: str | None = None
-        return self.observation(self._features())
+        return self.observation()
 
     def step(self, action: int, answer: int | None = None) -> tuple[MetaObservation, float, bool, dict]:
         if self.run is None:
@@ -101,7 +101,7 @@ class HierarchicalEnv(KitchenEpisodeEnv):
         else:
             ended_by = None
         reward = -self.config.rewards.time_penalty
-        observation = self.observation(self._features())
+        observation = self.observation()
         if ended_by is not None:
             info["outcome"] = self.judge(answer, self.hierarchical_steps, ended_by)
             reward += self.final_reward(info["outcome"])
@@ -117,7 +117,7 @@ class HierarchicalEnv(KitchenEpisodeEnv):
                                "message": result.message})
         return result.status
 
-    def _features(self) -> np.ndarray:
+    def _features(self, reading: np.ndarray) -> np.ndarray:
         last = np.array([name == self.last_controller for name in self.actions], dtype=np.float32)
         counts = np.array([self.invocations[name] for name in self.actions], dtype=np.float32) / 10.0
         status = np.zeros(len(STATUSES) + 1, dtype=np.float32)
@@ -126,4 +126,4 @@ class HierarchicalEnv(KitchenEpisodeEnv):
         scalars = np.array([self.run.actor.steps / self.config.max_steps,
                             self.hierarchical_steps / self.hierarchy.max_hierarchical_steps,
                             float(self.run.knowledge.view.held is not None)], dtype=np.float32)
-        return np.concatenate([last, counts, status, self.answerer_reading(), scalars])
+        return np.concatenate([last, counts, status, reading, scalars])

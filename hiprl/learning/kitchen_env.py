@@ -7,6 +7,7 @@ factory that builds environments in training workers and deals out episodes.
 
 from __future__ import annotations
 
+import itertools
 from collections import OrderedDict
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -56,9 +57,8 @@ def subject_mask(detections: list[Detection], subject_class: str, pose: AgentPos
 
 
 def _corners(box: Box3D) -> np.ndarray:
-    low, high = np.asarray(box.min, dtype=float), np.asarray(box.max, dtype=float)
-    return np.array([[(low, high)[i][0], (low, high)[j][1], (low, high)[k][2]]
-                     for i in (0, 1) for j in (0, 1) for k in (0, 1)])
+    """(8, 3): every combination of the box's low and high x, y and z."""
+    return np.array(list(itertools.product(*zip(box.min, box.max))), dtype=float)
 
 
 @dataclass(frozen=True)
@@ -121,8 +121,17 @@ class KitchenEpisodeEnv:
     def text(self) -> str:
         return self.episode.question if self.has_question else self.episode.task
 
-    def observation(self, features: np.ndarray) -> MetaObservation:
-        return MetaObservation(self.object_map(), self.text, self.image(), features, self.answerer_reading())
+    def observation(self) -> MetaObservation:
+        """The network's inputs now; the Answerer's reading, read once, feeds the features and
+        (EQA) the answer head's skip."""
+        reading = self.answerer_reading()
+        features = self._features(reading)
+        return MetaObservation(self.object_map(), self.text, self.image(), features,
+                               reading if self.interface.reading_skip else None)
+
+    def _features(self, reading: np.ndarray) -> np.ndarray:
+        """The environment's feature vector, the Answerer's `reading` among them."""
+        raise NotImplementedError
 
     def object_map(self) -> np.ndarray:
         view = self.run.knowledge.view

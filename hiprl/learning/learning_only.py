@@ -82,7 +82,7 @@ class LearningOnlyEnv(KitchenEpisodeEnv):
         self.last_success = True
         self.seen_target = self.held_target = False
         self.steps = 0
-        return self.observation(self._features())
+        return self.observation()
 
     def step(self, action: int, answer: int | None = None) -> tuple[MetaObservation, float, bool, dict]:
         name = self.actions[action]
@@ -104,7 +104,7 @@ class LearningOnlyEnv(KitchenEpisodeEnv):
         self.last_action = name
         info: dict[str, Any] = {"action": name, "primitive_steps": acted}
         done = name == STOP or self.run.actor.remaining <= 0
-        observation = self.observation(self._features())
+        observation = self.observation()
         if done:
             info["outcome"] = self.judge(answer, self.steps, "stopper" if name == STOP else "step_budget")
             reward += self.final_reward(info["outcome"])
@@ -122,8 +122,8 @@ class LearningOnlyEnv(KitchenEpisodeEnv):
             bonus += self.shaping.object_picked_up
         return bonus
 
-    def _features(self) -> np.ndarray:
+    def _features(self, reading: np.ndarray) -> np.ndarray:
         last = np.array([name == self.last_action for name in self.actions], dtype=np.float32)
         holding = self.run.actor.observation.held_object is not None
-        return np.concatenate([last, [float(self.last_success)], self.answerer_reading(),
+        return np.concatenate([last, [float(self.last_success)], reading,
                                [self.run.actor.steps / self.config.max_steps, float(holding)]]).astype(np.float32)

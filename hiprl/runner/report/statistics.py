@@ -10,12 +10,11 @@ from typing import Any
 import numpy as np
 
 from hiprl.runner.report.runs import SCORE, Run, episode_key
+from hiprl.tasks.eqa import QUESTION_TYPES as EQA_QUESTION_TYPES
+from hiprl.tasks.templates import QUESTION_TYPES as IQA_QUESTION_TYPES
 
 #: The question types a task's accuracy is broken down by (IQUAD V1's, EQA V1's).
-QUESTION_TYPES: dict[str, tuple[str, ...]] = {
-    "iqa": ("existence", "counting", "contains"),
-    "eqa": ("location", "color", "color_room", "relate"),
-}
+QUESTION_TYPES: dict[str, tuple[str, ...]] = {"iqa": IQA_QUESTION_TYPES, "eqa": EQA_QUESTION_TYPES}
 RESAMPLES = 1000
 
 
