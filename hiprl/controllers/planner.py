@@ -40,7 +40,15 @@ from hiprl.controllers.answerer import room_of
 from hiprl.controllers.navigator import Navigator
 from hiprl.controllers.observer import Observer
 from hiprl.controllers.search import UNREACHABLE
-from hiprl.knowledge import FREE, Goal, InteractionWriter, KnowledgeView, KnownObject, KnownReceptacle
+from hiprl.knowledge import (
+    FREE,
+    OCCUPIED,
+    Goal,
+    InteractionWriter,
+    KnowledgeView,
+    KnownObject,
+    KnownReceptacle,
+)
 from hiprl.ontology import DOORWAY, IQUAD, Vocabulary, can_contain
 from hiprl.planning import (
     CloseObject,
@@ -73,6 +81,11 @@ RELEVANT_RECEPTACLES: dict[str, Callable[[str, Goal], bool]] = {
 #: Ids of the objects `search_unseen` assumes; a plan never gets to pick one up, since
 #: opening its receptacle checks it, which changes the facts and so replans.
 UNSEEN_PREFIX = "unseen-in|"
+#: Walks to a location chosen on the map that may fail before its receptacle is unreachable.
+MAP_POSE_ATTEMPTS = 3
+#: The simulator's replies to an open or close of something already in that state, and the
+#: state they tell (opened or not).
+ALREADY = {"already open": True, "already closed": False}
 _FAILED = {PlanStatus.TIMEOUT: "planner_failed", PlanStatus.ERROR: "planner_failed"}
 
 
@@ -105,16 +118,34 @@ def _location_name(key: tuple) -> str:
     return "loc_" + "_".join(f"m{-v}" if v < 0 else str(v) for v in (i, j, rotation, horizon))
 
 
+def _clear_of_obstacles(cells: np.ndarray) -> np.ndarray:
+    """Free cells none of whose eight neighbours is occupied on the map."""
+    padded = np.pad(cells == OCCUPIED, 1)
+    rows, cols = cells.shape
+    near = np.zeros(cells.shape, dtype=bool)
+    for da in (0, 1, 2):
+        for db in (0, 1, 2):
+            near |= padded[da:da + rows, db:db + cols]
+    return (cells == FREE) & ~near
+
+
 def interaction_pose_near(view: KnowledgeView, receptacle: KnownReceptacle) -> AgentPose | None:
     """A pose on a free cell within reach of a receptacle's box, facing it, for
-    receptacles the detector gave no interaction pose (no layout id)."""
+    receptacles the detector gave no interaction pose (no layout id).
+
+    The nearest free cell is often floor seen at the furniture's foot, where the agent's
+    body does not fit; a cell clear of mapped obstacles all around is chosen when one is
+    within reach."""
     space = view.space
     box = receptacle.record.box
     xs, zs = space.frame.cell_centres()
     cx, cy, cz = box.centre
     gap = np.hypot(np.maximum(np.maximum(box.min[0] - xs, xs - box.max[0]), 0),
                    np.maximum(np.maximum(box.min[2] - zs, zs - box.max[2]), 0))
-    candidates = (space.cells == FREE) & (gap <= INTERACTION_DISTANCE - GRID_SIZE)
+    within_reach = gap <= INTERACTION_DISTANCE - GRID_SIZE
+    candidates = within_reach & _clear_of_obstacles(space.cells)
+    if not candidates.any():
+        candidates = within_reach & (space.cells == FREE)
     if not candidates.any():
         return None
     a, b = np.unravel_index(np.argmin(np.where(candidates, gap, np.inf)), gap.shape)
@@ -150,6 +181,7 @@ class PlannerController:
         self.vocabulary = vocabulary  # the classes the scene's problems are typed in
         self.plans = 0
         self._failure = ""
+        self._unreached: dict[str, int] = {}  # failed walks to each receptacle's location
 
     # --- knowledge -> planning state ------------------------------------------------
 
@@ -286,6 +318,16 @@ class PlannerController:
 
     # --- acting -------------------------------------------------------------------------
 
+    def _note_unreached(self, receptacle_id: str) -> None:
+        """A walk to a receptacle's location failed. A location this controller chose on the
+        map (`interaction_pose_near`) is a guess that the map refines as the agent walks
+        (a refused step marks its cell): the next plan picks another, up to
+        `MAP_POSE_ATTEMPTS` times; a location the detector gave is final."""
+        known = self.view.receptacle(receptacle_id)
+        self._unreached[receptacle_id] = self._unreached.get(receptacle_id, 0) + 1
+        if known.record.interaction_pose is not None or self._unreached[receptacle_id] >= MAP_POSE_ATTEMPTS:
+            self.writer.set_status(receptacle_id, unreachable=True)
+
     def _target(self, record, record_class: str) -> dict | None:
         """How an interaction names a record's object: by the detector's id when it knows one
         (GT), else by the image point of the current view's detection of it (a learned
@@ -315,7 +357,7 @@ class PlannerController:
             self._failure = result.reason
             for receptacle_id in plan.receptacles_at.get(action.end, []):
                 if not result.arrived:
-                    self.writer.set_status(receptacle_id, unreachable=True)
+                    self._note_unreached(receptacle_id)
                     continue
                 known = self.view.receptacle(receptacle_id)
                 if not known.record.openable or known.status.opened:
@@ -340,6 +382,12 @@ class PlannerController:
                 self.writer.set_status(action.receptacle, full=True)  # the domain's effect: one object each
             elif isinstance(action, PutObject) and "full" in step.error.lower():
                 self.writer.set_status(action.receptacle, full=True)
+            elif step.error in ALREADY:
+                # What the point showed is already as the action would leave it: with records
+                # from a learned detector, mostly a second record of a door this agent opened
+                # (and so looked into) or closed, whose state the reply now tells.
+                opened = ALREADY[step.error]
+                self.writer.set_status(action.receptacle, opened=opened, **({"checked": True} if opened else {}))
             elif not step.success:
                 self.writer.set_status(action.receptacle, unreachable=True)
             return step.success

@@ -35,6 +35,7 @@ class FakeKitchen:
     scene: str
     contents: dict[str, str] = field(default_factory=dict)  # small object id -> receptacle id
     start: AgentPose | None = None
+    open_at_start: frozenset[str] = frozenset()  # receptacles whose doors an episode starts open
 
     def __post_init__(self):
         self.layout = load_layout(self.scene)
@@ -47,7 +48,7 @@ class FakeKitchen:
     def reset(self, seed: int, pose: AgentPose | None = None, modalities=()) -> Observation:
         x, z = self.layout.floor[len(self.layout.floor) // 2]
         self.pose = pose or self.start or AgentPose(float(x), float(z), 0, 0)
-        self.opened: set[str] = set()
+        self.opened: set[str] = set(self.open_at_start)
         self.where = dict(self.contents)
         self.held: str | None = None
         self.steps = 0
@@ -126,10 +127,21 @@ class FakeKitchen:
         _, _, depth = project(centre[None], self.pose, self.intrinsics)
         return "" if depth[0] > 0 else "not visible"
 
+    def _object_at(self, point: tuple[float, float]) -> str | None:
+        """What the current view shows at an image point (x, y in [0, 1]), as AI2-THOR's
+        image-point interactions resolve their target."""
+        observation = self.observe(("segmentation",))
+        row, col = min(int(point[1] * SIZE), SIZE - 1), min(int(point[0] * SIZE), SIZE - 1)
+        return observation.instance_ids[observation.segmentation[row, col]] or None
+
     def step(self, action, modalities=()) -> StepResult:
         self.steps += 1
         name, target = action.name, action.object_id
         error = ""
+        if action.point is not None:
+            target = self._object_at(action.point)
+            if target is None:
+                return StepResult(self.observe(modalities), success=False, error="no object at that point")
         if name == "MoveAhead":
             dx, dz = {0: (0, 1), 90: (1, 0), 180: (0, -1), 270: (-1, 0)}[self.pose.rotation]
             x, z = self.pose.x + dx * GRID_SIZE, self.pose.z + dz * GRID_SIZE
@@ -148,18 +160,21 @@ class FakeKitchen:
                 error = "cannot look further"
         elif name in ("OpenObject", "CloseObject"):
             error = self._reachable(target)
-            if not error and not self.specs[target].openable:
+            if not error and (target not in self.specs or not self.specs[target].openable):
                 error = "not openable"
+            if not error and (target in self.opened) == (name == "OpenObject"):
+                error = "already open" if name == "OpenObject" else "already closed"
             if not error:
                 (self.opened.add if name == "OpenObject" else self.opened.discard)(target)
         elif name == "PickupObject":
-            error = "hands full" if self.held else self._reachable(target)
+            error = "hands full" if self.held else "not pickupable" if target in self.specs else self._reachable(target)
             if not error:
                 self.held = target
                 del self.where[target]
         elif name == "PutObject":
             spec = self.specs.get(target)
-            error = "nothing held" if self.held is None else self._reachable(target)
+            error = ("nothing held" if self.held is None else "not a receptacle" if spec is None
+                     else self._reachable(target))
             if not error and spec.openable and target not in self.opened:
                 error = "receptacle closed"
             if not error and sum(r == target for r in self.where.values()) >= spec.capacity:

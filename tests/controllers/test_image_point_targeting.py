@@ -1,0 +1,114 @@
+"""Acting on what a detector without ids believes (a learned detector's case), on the stand-in
+kitchen (tests/controllers/fake_kitchen.py): interaction poses chosen on the map, targets named
+by image points, and the simulator's replies used."""
+
+from dataclasses import replace
+
+import numpy as np
+from fake_kitchen import FakeKitchen
+
+from hiprl.controllers import NavigationConfig, PlannerOnlyAgent
+from hiprl.controllers.planner import MAP_POSE_ATTEMPTS, interaction_pose_near
+from hiprl.knowledge import FREE, OCCUPIED, Box3D, GridFrame, KnowledgeState
+from hiprl.perception import GroundTruthDetector
+from hiprl.planning import CloseObject, FastDownwardPlanner, OpenObject
+from hiprl.sim.layout import load_layout
+from hiprl.tasks.vsp import VSPEpisode
+
+SCENE = "FloorPlan1"
+FAST = FastDownwardPlanner(search="lazy_greedy([ff()], preferred=[ff()])")
+
+
+class IdlessDetector(GroundTruthDetector):
+    """GT masks and depth, but no simulator ids: fusion cannot use the layout's interaction
+    poses, and interactions must name their targets by image point."""
+
+    def detect(self, observation, intrinsics):
+        return [replace(d, instance_id=None) for d in super().detect(observation, intrinsics)]
+
+
+def receptacle(iquad_type: str, index: int = 0):
+    return [r for r in load_layout(SCENE).receptacles if r.iquad_type == iquad_type and r.capacity > 0][index]
+
+
+def planner_only() -> PlannerOnlyAgent:
+    return PlannerOnlyAgent(planner=FAST, perception=IdlessDetector(), navigation=NavigationConfig(mode="gt"))
+
+
+def cabinets() -> set[str]:
+    return {r.object_id for r in load_layout(SCENE).receptacles if r.iquad_type == "Cabinet"}
+
+
+def test_a_detector_without_ids_completes_a_task_through_image_points():
+    counter = receptacle("TableTop")
+    sim = FakeKitchen(SCENE, contents={"Apple|1": counter.object_id}, start=counter.opening_pose)
+    task = VSPEpisode(SCENE, 0, "Put an apple in a cabinet.", "Apple", "Cabinet")
+    outcome = planner_only().run_episode(sim, None, task)
+    assert outcome.status == "goal_reached", outcome.trace
+    actions = [a.split()[0] for entry in outcome.trace for a in entry["actions"]]
+    assert {"(pickupobject", "(openobject", "(putobject", "(closeobject"} <= set(actions)
+    assert sim.where["Apple|1"] in cabinets() and not sim.opened
+    assert all(r.record.instance_id is None for r in outcome.knowledge.receptacles())
+
+
+def _episode_facing(cabinet, **kitchen):
+    sim = FakeKitchen(SCENE, start=cabinet.opening_pose, **kitchen)
+    task = VSPEpisode(SCENE, 0, "Put an apple in a cabinet.", "Apple", "Cabinet")
+    agent = planner_only()
+    run = agent._episode(sim, task, agent.perception, agent.navigation, receptacles_known=False)
+    run.observer.look()
+    low, high = np.array(cabinet.box_min), np.array(cabinet.box_max)
+    record = max((r for r in run.knowledge.view.receptacles() if r.receptacle_class == "Cabinet"),
+                 key=lambda r: Box3D(tuple(low), tuple(high)).intersection_volume(r.record.box.padded(0.05)))
+    return sim, run, record.record_id
+
+
+def test_a_door_found_already_open_is_believed_open_not_unreachable():
+    # The agent cannot tell an open door from a closed one before it acts (a learned detector's
+    # second record of a door it opened is the common case); the reply says which.
+    cabinet = receptacle("Cabinet")
+    sim, run, record_id = _episode_facing(cabinet, open_at_start=frozenset({cabinet.object_id}))
+    assert not run.knowledge.view.receptacle(record_id).status.opened
+    assert not run.planner._execute(OpenObject("agent0", "here", record_id), None)
+    assert run.planner._failure == "already open"
+    status = run.knowledge.view.receptacle(record_id).status
+    assert status.opened and status.checked and not status.unreachable
+    # And a close of a door already closed: believed closed, still reachable.
+    sim.opened.clear()
+    assert not run.planner._execute(CloseObject("agent0", "here", record_id), None)
+    status = run.knowledge.view.receptacle(record_id).status
+    assert run.planner._failure == "already closed" and not status.opened and not status.unreachable
+
+
+def _knowledge_with(cells: np.ndarray, frame: GridFrame, box: Box3D):
+    knowledge = KnowledgeState(frame)
+    knowledge.claim_space().set_cells(cells)
+    record_id = knowledge.claim_detections().add_receptacle("Cabinet", box, 1.0, None, True, None)
+    return knowledge.view, record_id
+
+
+def test_an_interaction_pose_on_the_map_keeps_clear_of_mapped_obstacles():
+    frame = GridFrame(origin=(0, 0), shape=(10, 10))
+    cells = np.full(frame.shape, FREE, dtype=np.int8)
+    cells[:, 8:] = OCCUPIED  # a counter along one side, the cabinet in it
+    box = Box3D((1.0, 0.0, 2.0), (1.5, 0.9, 2.25))  # cells (4..6, 8..9)
+    view, record_id = _knowledge_with(cells, frame, box)
+    pose = interaction_pose_near(view, view.receptacle(record_id))
+    a, b = frame.index(pose.cell)
+    # Not the floor at the counter's foot (b = 7, beside occupied cells), the next row out.
+    assert b == 6 and 4 <= a <= 6
+    assert pose.rotation == 0  # facing +z, the cabinet
+    # With no cell clear of obstacles in reach, the nearest free one is still a pose.
+    cells[:, :7] = OCCUPIED
+    view, record_id = _knowledge_with(cells, frame, box)
+    assert frame.index(interaction_pose_near(view, view.receptacle(record_id)).cell)[1] == 7
+
+
+def test_a_location_chosen_on_the_map_is_retried_before_its_receptacle_is_unreachable():
+    _sim, run, record_id = _episode_facing(receptacle("Cabinet"))
+    assert run.knowledge.view.receptacle(record_id).record.interaction_pose is None  # chosen on the map
+    for _ in range(MAP_POSE_ATTEMPTS - 1):
+        run.planner._note_unreached(record_id)
+        assert not run.knowledge.view.receptacle(record_id).status.unreachable
+    run.planner._note_unreached(record_id)
+    assert run.knowledge.view.receptacle(record_id).status.unreachable
