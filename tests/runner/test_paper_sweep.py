@@ -124,30 +124,37 @@ def test_overriding_what_the_jobs_are_or_running_one_job_is_refused_before_any_s
     assert not list(tmp_path.rglob("metrics.json"))
 
 
-# The cheapest sweep: random controllers, one IQA episode, tiny frames; learning_only has no checkpoint.
+# The cheapest sweep: random controllers, one IQA episode, tiny frames.
 CHEAP = ["task=iqa", "eval.episodes=1", "controller@eval.reference=random", "controller@eval.baseline=random",
          "simulator.width=32", "simulator.height=32", "eval.progress=false",
          "+hydra.callbacks.summary._target_=hiprl.runner.sweep.SweepSummary"]
 
 
 def test_a_failed_job_is_recorded_the_others_run_and_a_rerun_skips_what_is_complete(tmp_path: Path) -> None:
-    args = ["-m", "controller=random,learning_only,random", "seed=0,1", *CHEAP,
-            f"hydra.sweep.dir={tmp_path}", "hydra.sweep.subdir=${hydra.job.num}"]
+    # Reference results of other episodes: the config is valid, the job fails once it starts.
+    elsewhere = tmp_path / "elsewhere.jsonl"
+    elsewhere.write_text(json.dumps({"scene": "FloorPlan99", "seed": 0, "question": "Is there a mug?",
+                                     "shortest_path_length": 1, "reference_success": True,
+                                     "baseline_success": False}) + "\n")
+    sweep = tmp_path / "sweep"
+    args = ["-m", f"eval.reference_from=null,{elsewhere},null", "seed=0,1", "controller=random", *CHEAP,
+            f"hydra.sweep.dir={sweep}", "hydra.sweep.subdir=${hydra.job.num}"]
     first = hiprl(*args)
     assert first.returncode == 1, first.stderr  # some job failed
-    jobs = sorted(tmp_path.iterdir(), key=lambda p: p.name)
+    jobs = sorted(sweep.iterdir(), key=lambda p: p.name)
     failed = [job for job in jobs if (job / "failed.json").is_file()]
     done = [job for job in jobs if (job / DONE_FILE).is_file()]
-    assert [job.name for job in failed] == ["2", "3"]  # learning_only, at both seeds
+    assert [job.name for job in failed] == ["2", "3"]  # the foreign reference, at both seeds
     assert [job.name for job in done] == ["0", "1", "4", "5"] and all((job / "metrics.json").is_file() for job in done)
     record = json.loads((failed[0] / "failed.json").read_text())
-    assert "no checkpoint" in record["error"] and "\n" not in record["error"] and record["controller"] == "learning_only"
+    assert "are not in elsewhere.jsonl" in record["error"] and "\n" not in record["error"]
+    assert record["controller"] == "random"
     assert "2 failed" in first.stderr and "4 complete" in first.stderr
     second = hiprl(*args)
     assert second.returncode == 1
     assert second.stderr.count("skipped, already complete") == 4
     assert "4 skipped" in second.stderr and "2 failed" in second.stderr
-    changed = hiprl(*args[:-2], "eval.episodes=2", f"hydra.sweep.dir={tmp_path}", "hydra.sweep.subdir=${hydra.job.num}")
+    changed = hiprl(*args[:-2], "eval.episodes=2", f"hydra.sweep.dir={sweep}", "hydra.sweep.subdir=${hydra.job.num}")
     assert "skipped" not in changed.stderr  # another config: the jobs run again
 
 
@@ -155,8 +162,8 @@ def test_a_failed_job_is_recorded_the_others_run_and_a_rerun_skips_what_is_compl
 def test_the_quick_paper_sweep_and_its_report(tmp_path: Path) -> None:
     """`python -m hiprl -m +experiment=paper_quick`, then `python -m hiprl.runner.report`: every
     configuration of the paper runs (here 1 episode a job, the quick option's 3 overridden, to
-    keep CI to minutes: the learned-perception jobs take 40 to 90 s an episode); only Learning
-    Only (no checkpoint) fails."""
+    keep CI to minutes: the learned-perception jobs take 40 to 90 s an episode); a job fails only
+    where a Learning Only checkpoint is not shipped."""
     sweep = tmp_path / "paper_quick"
     args = ["-m", "+experiment=paper_quick", "eval.episodes=1", "eval.progress=false", f"hydra.sweep.dir={sweep}"]
     result = hiprl(*args, timeout=3600)
