@@ -182,6 +182,7 @@ class PlannerController:
         self.plans = 0
         self._failure = ""
         self._unreached: dict[str, int] = {}  # failed walks to each receptacle's location
+        self._opened_at: dict[str, tuple[AgentPose, tuple[float, float]]] = {}  # pose and point of each opening
 
     # --- knowledge -> planning state ------------------------------------------------
 
@@ -365,7 +366,13 @@ class PlannerController:
             return result.arrived
         if isinstance(action, (OpenObject, CloseObject, PutObject)):
             known = self.view.receptacle(action.receptacle)
-            target = self._target(known.record, known.receptacle_class)
+            opened_here = self._opened_at.get(action.receptacle)
+            if opened_here is not None and opened_here[0] == self.actor.pose:
+                # The door this agent opened from here is where it pointed then; a detection
+                # matched afresh may be a neighbouring door, which leaves this one open.
+                target = {"point": opened_here[1]}
+            else:
+                target = self._target(known.record, known.receptacle_class)
             if target is None:
                 self.writer.set_status(action.receptacle, unreachable=True)
                 self._failure = "nothing of it in view to act on"
@@ -374,9 +381,12 @@ class PlannerController:
             self._failure = step.error
             if isinstance(action, OpenObject) and step.success:
                 self.writer.set_status(action.receptacle, opened=True, checked=True)
+                if "point" in target:
+                    self._opened_at[action.receptacle] = (self.actor.pose, target["point"])
                 self.observer.look()
             elif isinstance(action, CloseObject) and step.success:
                 self.writer.set_status(action.receptacle, opened=False)
+                self._opened_at.pop(action.receptacle, None)
             elif isinstance(action, PutObject) and step.success:
                 self.writer.put(action.receptacle)
                 self.writer.set_status(action.receptacle, full=True)  # the domain's effect: one object each

@@ -112,3 +112,17 @@ def test_a_location_chosen_on_the_map_is_retried_before_its_receptacle_is_unreac
         assert not run.knowledge.view.receptacle(record_id).status.unreachable
     run.planner._note_unreached(record_id)
     assert run.knowledge.view.receptacle(record_id).status.unreachable
+
+
+def test_a_door_is_closed_where_it_was_opened():
+    # Opened, a door shows the agent something else (here the fake's open cabinet is a flat
+    # floor), so a detection matched afresh may miss it or be a neighbour's; the point it was
+    # opened at, from the same pose, is the door.
+    cabinet = receptacle("Cabinet")
+    sim, run, record_id = _episode_facing(cabinet)
+    assert run.planner._execute(OpenObject("agent0", "here", record_id), None)
+    opened = set(sim.opened)
+    assert len(opened) == 1
+    assert run.planner._execute(CloseObject("agent0", "here", record_id), None), run.planner._failure
+    assert not sim.opened
+    assert not run.knowledge.view.receptacle(record_id).status.opened
