@@ -27,6 +27,7 @@ from hiprl.planning import FastDownwardPlanner
 from hiprl.sim.kitchen import KitchenSimulator
 from hiprl.tasks.task import IQATask, VSPTask
 
+
 class TimedPlanner(FastDownwardPlanner):
     """The planner as configured, recording each call's wall time."""
 

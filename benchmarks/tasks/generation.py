@@ -16,9 +16,13 @@ from pathlib import Path
 
 import torch
 
-from hiprl.learning.language_only import DEFAULT_CHECKPOINT, LanguageOnlyModel, accuracy_by_type, train_language_only
-from hiprl.tasks import iqa_episodes, vsp_episodes
-from hiprl.tasks import splits
+from hiprl.learning.language_only import (
+    DEFAULT_CHECKPOINT,
+    LanguageOnlyModel,
+    accuracy_by_type,
+    train_language_only,
+)
+from hiprl.tasks import iqa_episodes, splits, vsp_episodes
 
 HERE = Path(__file__).resolve().parent
 

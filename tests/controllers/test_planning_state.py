@@ -4,8 +4,8 @@ import pytest
 from fake_kitchen import FakeKitchen
 
 from hiprl.controllers.agents import EpisodeControllers
-from hiprl.controllers.planner import UNSEEN_PREFIX
 from hiprl.controllers.navigator import NavigationConfig
+from hiprl.controllers.planner import UNSEEN_PREFIX
 from hiprl.knowledge import Goal
 from hiprl.ontology import can_contain
 from hiprl.perception import GroundTruthDetector

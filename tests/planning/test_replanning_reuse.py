@@ -10,6 +10,7 @@ from conftest import validate
 from hiprl.planning import FastDownwardPlanner, ObjectState, PlanStatus, build_problem
 from hiprl.planning.examples import example_state, execute
 
+
 def test_replanning_along_the_plan_stays_valid(domain_text, tmp_path):
     state = example_state(8, seed=5)
     table = next(r for r in state.receptacles if r.receptacle_class == "TableTop")

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from hiprl.ontology import SMALL_OBJECT_CLASSES, can_contain
-from hiprl.sim.layout import (HEAD_HEIGHT, MIN_CLEARANCE, SCENES, TEST_SCENES, TRAIN_SCENES, load_layout)
+from hiprl.sim.layout import HEAD_HEIGHT, MIN_CLEARANCE, SCENES, TEST_SCENES, TRAIN_SCENES, load_layout
 from hiprl.sim.spawn import MAX_PER_CLASS, spawn_objects, start_pose
 
 

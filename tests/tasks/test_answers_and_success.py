@@ -1,7 +1,7 @@
 import pytest
+from task_scenes import kitchen, obj
 
 from hiprl.tasks import ParsedQuestion, VSPEpisode, iqa_answer, vsp_success
-from task_scenes import kitchen, obj
 
 MUGS = (obj("Mug|1", "Mug", "Fridge|1"), obj("Mug|2", "Mug", "Drawer|1"), obj("Mug|3", "Mug", "CounterTop|1"))
 

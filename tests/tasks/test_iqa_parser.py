@@ -4,7 +4,13 @@ from hiprl.ontology import IQUAD_RECEPTACLE_CLASSES, SMALL_OBJECT_CLASSES
 from hiprl.tasks import ParsedQuestion, load_templates, parse_question
 from hiprl.tasks.derive_templates import main as derive_templates_main
 from hiprl.tasks.templates import (
-    CONTAINER, TEMPLATES_PATH, derive_templates, iquad_rows, render, row_classes, template_fits,
+    CONTAINER,
+    TEMPLATES_PATH,
+    derive_templates,
+    iquad_rows,
+    render,
+    row_classes,
+    template_fits,
 )
 
 
