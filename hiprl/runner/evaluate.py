@@ -32,6 +32,7 @@ from dataclasses import fields, replace
 from pathlib import Path
 from typing import Any
 
+import torch
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
@@ -56,6 +57,10 @@ class EpisodeWorker:
     """
 
     def __init__(self, cfg: DictConfig, reference_rows: dict[tuple[str, int, str], dict] | None = None):
+        # One torch thread a worker: the workers are the parallelism (workers with a thread per
+        # core each made the learned detector's network 10 times slower), and a fixed count keeps
+        # its predictions, which change in the last bit with the thread count, the same on any machine.
+        torch.set_num_threads(1)
         self.cfg = cfg
         self.task = build(cfg.task)
         self.agent = build_agent(cfg.controller, cfg)

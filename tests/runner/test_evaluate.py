@@ -106,3 +106,29 @@ def test_an_interrupted_run_resumes_with_the_results_it_kept(tmp_path: Path) -> 
     partial.write_text(json.dumps({"config_sha256": "another config"}) + "\n" + json.dumps({"index": 1, **kept}) + "\n")
     metrics, again = evaluate(run_dir, "task=iqa", "eval.episodes=3")
     assert metrics["resumed_episodes"] == 0 and strip(again[1]) == strip(full[1])
+
+
+def test_an_episode_worker_runs_torch_on_one_thread() -> None:
+    """Evaluation workers are the parallelism: a worker with a torch thread per core made the
+    learned detector 10 times slower on a busy machine, and its predictions change in the last
+    bit with the thread count, so a worker pins torch to one thread whatever the machine has."""
+    import torch
+    from hydra import compose, initialize_config_dir
+    from hydra.core.global_hydra import GlobalHydra
+
+    from hiprl.config import register_configs
+    from hiprl.resources import CONF_DIR
+    from hiprl.runner.evaluate import EpisodeWorker
+
+    register_configs()
+    GlobalHydra.instance().clear()
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose(config_name="config", overrides=["task=iqa", "controller=planner_only"])
+    GlobalHydra.instance().clear()
+    threads = torch.get_num_threads()
+    try:
+        torch.set_num_threads(2)
+        EpisodeWorker(cfg)
+        assert torch.get_num_threads() == 1
+    finally:
+        torch.set_num_threads(threads)
