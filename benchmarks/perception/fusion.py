@@ -27,8 +27,9 @@ from pathlib import Path
 import numpy as np
 
 from hiprl.knowledge import Box3D, GridFrame, KnowledgeState
+from hiprl.ontology import IQUAD
 from hiprl.perception import DetectionFusion, GroundTruthDetector
-from hiprl.perception.learned import DEFAULT_WEIGHTS, LearnedDetector
+from hiprl.perception.learned import LearnedDetector, shipped_weights
 from hiprl.sim.kitchen import KitchenSimulator
 from hiprl.sim.layout import TEST_SCENES
 from hiprl.sim.types import GRID_SIZE, AgentPose
@@ -104,7 +105,7 @@ def run_room(scene: str, seed: int, detectors: dict, size: int) -> dict:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--checkpoint", default=str(DEFAULT_WEIGHTS))
+    parser.add_argument("--checkpoint", default=str(shipped_weights(IQUAD)))
     parser.add_argument("--seeds", type=int, default=2, help="spawn seeds per room")
     parser.add_argument("--size", type=int, default=64)
     parser.add_argument("--out", default=None)

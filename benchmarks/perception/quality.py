@@ -31,9 +31,9 @@ from pycocotools import mask as coco_mask
 from pycocotools.coco import COCO
 from pycocotools.cocoeval import COCOeval
 
-from hiprl.ontology import IQUAD_CLASSES, SMALL_OBJECT_CLASSES
+from hiprl.ontology import IQUAD, IQUAD_CLASSES, SMALL_OBJECT_CLASSES
 from hiprl.perception.dataset import FrameDataset
-from hiprl.perception.learned import DEFAULT_WEIGHTS, LearnedDetector
+from hiprl.perception.learned import LearnedDetector, shipped_weights
 from hiprl.sim.render import intrinsics
 
 SPLITS = {"test": "unseen rooms (FloorPlan1-5)", "val": "seen rooms (FloorPlan6-30, held-out frames)"}
@@ -189,7 +189,7 @@ def markdown(report: dict) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--dataset", default="outputs/perception_data")
-    parser.add_argument("--checkpoint", default=str(DEFAULT_WEIGHTS))
+    parser.add_argument("--checkpoint", default=str(shipped_weights(IQUAD)))
     parser.add_argument("--frames", type=int, default=None, help="only the first N frames of each split")
     parser.add_argument("--timing-frames", type=int, default=300)
     parser.add_argument("--out", default=None, help="write the figures here as JSON")

@@ -1,12 +1,19 @@
 # Objects and depth predicted from RGB alone by the network trained on the training rooms
 # (hiprl.perception.learned). It asks the simulator for RGB only; its depth also feeds the
-# Navigator's map. checkpoint: null loads the weights shipped in the package, made by
+# Navigator's map. checkpoint: null loads the weights shipped in the package for the simulator's
+# vocabulary: hiprl/perception/weights/perception.pt (IQUAD, the kitchens), made by
 #   python -m hiprl mode=dataset
 #   python -m hiprl mode=perception_train hydra.run.dir=outputs/perception/train
+# or perception_eqa.pt (EQA, the houses: task=eqa or simulator=house), made by
+#   python -m hiprl mode=dataset simulator=house mode.out=outputs/perception_data_eqa
+#   python -m hiprl mode=perception_train mode.dataset=outputs/perception_data_eqa hydra.run.dir=outputs/perception/train_eqa
 # (benchmarks/perception/README.md measures them).
 _target_: hiprl.perception.learned.LearnedDetector
 checkpoint: null              # a perception.pt from mode=perception_train; null: the shipped weights
 image_size: ["${simulator.height}", "${simulator.width}"]  # the weights must be for the simulator's size
+vocabulary:                   # the classes of the simulator's scenes: the weights must be for them
+  _target_: hiprl.perception.labels.simulator_vocabulary
+  simulator: ${simulator._target_}
 min_pixels: 4                 # instances smaller than this say little about where they are
 min_score: 0.2                # centre confidence times class probability
 centre_threshold: 0.1         # heatmap peaks below this start no instance

@@ -6,3 +6,6 @@ depth_estimator:
   _target_: hiprl.perception.learned.LearnedDetector
   checkpoint: null            # a perception.pt from mode=perception_train; null: the shipped weights
   image_size: ["${simulator.height}", "${simulator.width}"]
+  vocabulary:
+    _target_: hiprl.perception.labels.simulator_vocabulary
+    simulator: ${simulator._target_}

@@ -1,7 +1,7 @@
 # The perception network's training (hiprl.perception.training.PerceptionTrainingConfig).
 # Sized to train within about 90 minutes on a 2-core CPU.
 seed: 0                       # initial weights, batch order and augmentation
-epochs: 5                     # passes over the 30,000 train frames of `mode=dataset`'s defaults
+epochs: 5                     # passes over the 30,000 train frames of `mode=dataset`'s defaults (kitchens or houses)
 batch_size: 32
 learning_rate: 0.002          # Adam's, reached after the warm-up
 final_learning_rate: 0.00002  # where the cosine schedule ends
@@ -23,7 +23,7 @@ augmentation:
   saturation: 0.3
   hue: 0.05                   # hue turn of up to +- this many turns
 network:
-  classes: 21                 # IQUAD_CLASSES, background included
+  classes: null               # the dataset's: its manifest's class list, background included (21 IQUAD, 31 EQA)
   stem_width: 16              # full-resolution stem
   stage_widths: [32, 48, 96, 128]  # encoder stages, each halving the resolution
   stage_blocks: [1, 2, 2, 2]  # residual blocks per stage

@@ -1,31 +1,40 @@
-"""`mode=dataset`: perception frames rendered from the kitchens, for the learned detector and depth networks.
+"""`mode=dataset`: perception frames rendered from the simulator's scenes, for the learned detector and depth networks.
 
-    python -m hiprl mode=dataset mode.out=outputs/perception_data mode.frames_per_room=1200 mode.looks_per_room=16
+    python -m hiprl mode=dataset mode.out=outputs/perception_data                        # the kitchens, IQUAD's classes
+    python -m hiprl mode=dataset simulator=house mode.out=outputs/perception_data_eqa    # the houses, EQA's classes
 
-Splits (IQUAD's rooms, the task splits' spawn-seed pools):
-- `train`: the training rooms FloorPlan6..30, spawn seeds of the `train` task split;
-- `val`: the same rooms, spawn seeds of the `seen` split, and poses the train frames never take
-  (each room's poses are partitioned, VAL_POSE_SHARE of them held out);
-- `test`: the unseen rooms FloorPlan1..5, spawn seeds of the `unseen` split.
+The simulator decides the scenes: its vocabulary picks a scene family (hiprl.perception.scenes:
+the kitchens, or the houses), which says what differs between them; everything below is the same
+for both. "Room" in the options means one scene: a kitchen, or a whole house.
+
+Splits (the family's split, the task splits' spawn-seed pools):
+- `train`: the training scenes (kitchens FloorPlan6..30; the first `train_rooms` training
+  houses), spawn seeds of the `train` task split;
+- `val`: the same scenes, spawn seeds of the `seen` split, and poses the train frames never take
+  (each scene's poses are partitioned, VAL_POSE_SHARE of them held out);
+- `test`: the unseen scenes (FloorPlan1..5; house-unseen-0..67), spawn seeds of the `unseen` split.
 
 Train frames show each room in `looks_per_room` looks (`hiprl.sim.appearance.room_appearance`:
 look 0 is the room's own, the others are drawn from the same material and light families), in
 equal consecutive blocks: 25 rooms' layouts in 25 x looks_per_room kitchens' materials, so that a
 network cannot learn a room's cabinets by their colour. Val and test frames show every room in
-its own look, the one episodes see.
+its own look, the one episodes see. A house has one look.
 
-Each frame is a pure function of (seed, split, room, frame index), drawn before anything renders,
-so any shard can be rendered alone: a spawn seed (objects placed as that episode places them), a
-pose an agent takes (a reachable cell, any of the four rotations and four horizons, or, for
-OPENING_POSE_SHARE of the frames, a receptacle's opening pose from the layout, where the agent
-looks into it) and, for OPEN_SHARE of the frames, an openable receptacle in view and in reach
-opened by AI2-THOR's rules before the frame is taken (at an opening pose, its own receptacle).
+Each frame is a pure function of (seed, split, scene, frame index), drawn before anything
+renders, so any shard can be rendered alone: a spawn seed (objects placed as that episode places
+them), a pose an agent takes (a reachable cell, any of the four rotations and four horizons, or,
+for the family's `looking_share` of the frames, one of its poses that look at a thing: a
+receptacle's opening pose from the layout, where the agent looks into it, or a pose that sees one
+of a house's objects) and, for its `open_share` of the frames, an openable receptacle in view and
+in reach opened by AI2-THOR's rules before the frame is taken (at an opening pose, its own
+receptacle).
 
 On disk, under `out`:
 - `<split>/shard-NNNNN.npz`, `shard_size` frames each (the last one of a split fewer), arrays
   over the shard's N frames: `rgb` (N, H, W, 3) uint8; `depth` (N, H, W) float16, metres along
-  the optical axis; `classes` (N, H, W) uint8, an index into `IQUAD_CLASSES` (0: background, and
-  anything outside IQUAD's classes); `instances` (N, H, W) int16, 1.. numbering the objects of the
+  the optical axis; `classes` (N, H, W) uint8, an index into the manifest's `classes`, the labels
+  of the simulator's vocabulary (hiprl.perception.labels: 0 is background, and anything outside
+  the vocabulary); `instances` (N, H, W) int16, 1.. numbering the objects of the
   frame in the simulator's instance order (0: none; nonzero exactly where `classes` is);
   `pose` (N, 4) float32, the agent's x, z (metres), rotation and horizon (degrees); `scene` (N,)
   str; `episode_seed` (N,) int64, the spawn seed; `opened` (N,) str, the id of the receptacle
@@ -36,6 +45,11 @@ On disk, under `out`:
 Shards are byte-identical for the same options (zip members carry a fixed timestamp). A run on
 a folder that holds a manifest made with the same options keeps every shard whose SHA-256 matches
 the manifest's and renders the rest; other options are refused, naming the first difference.
+
+Render speed at 64x64 with Mesa's software EGL (benchmarks/perception/README.md): kitchens about
+66 frames/s; houses about 48 frames/s with both cores busy with an evaluation, most of it the
+second or so each house's split spends finding its viewing poses, so the houses' default 32,020
+frames take about 11 minutes.
 """
 
 from __future__ import annotations
@@ -60,26 +74,27 @@ import torch
 from tqdm import tqdm
 
 from hiprl.errors import ConfigError
-from hiprl.ontology import IQUAD_CLASSES
-from hiprl.perception.detector import iquad_class_of_instance
-from hiprl.sim.layout import SCENES, TEST_SCENES, TRAIN_SCENES, load_layout
+from hiprl.ontology import Vocabulary
+from hiprl.perception.labels import (
+    VOCABULARIES,
+    class_in_vocabulary,
+    describe_labels,
+    label_classes,
+    vocabulary_of_labels,
+)
+from hiprl.perception.scenes import DATASET_COMMAND, KITCHENS, SceneFamily, family_of_simulator
 from hiprl.sim.types import GRID_SIZE, HORIZONS, ROTATION_STEP, Action, AgentPose
 from hiprl.tasks.splits import SEED_POOL_SIZE, SPLITS
 
 FORMAT_VERSION = 1
 MANIFEST_NAME = "manifest.json"
-MAKE_COMMAND = "python -m hiprl mode=dataset"
 SPLIT_NAMES: tuple[str, ...] = ("train", "val", "test")
-SPLIT_ROOMS: dict[str, tuple[str, ...]] = {"train": TRAIN_SCENES, "val": TRAIN_SCENES, "test": TEST_SCENES}
 #: Spawn seeds come from the task splits' disjoint pools, so val and test frames show the
 #: arrangements the seen- and unseen-room evaluations use, never the training ones.
 SPAWN_POOLS = {"train": SPLITS["train"], "val": SPLITS["seen"], "test": SPLITS["unseen"]}
 VAL_POSE_SHARE = 0.2  # of each training room's poses, held out for val
-OPENING_POSE_SHARE = 0.25  # of frames taken at a receptacle's opening pose
-OPEN_SHARE = 0.5  # of frames for which an openable receptacle in reach is opened
 ROTATIONS: tuple[int, ...] = tuple(range(0, 360, ROTATION_STEP))
 MODALITIES: tuple[str, ...] = ("rgb", "depth", "segmentation")
-CLASS_INDEX: dict[str, int] = {name: index for index, name in enumerate(IQUAD_CLASSES)}
 _ZIP_TIMESTAMP = (1980, 1, 1, 0, 0, 0)  # the earliest a zip member can carry
 _POSE_PARTITION_STREAM, _FRAME_STREAM = 0, 1
 
@@ -93,7 +108,8 @@ def _room_code(scene: str) -> int:
 
 @dataclass(frozen=True)
 class DatasetSpec:
-    """Everything that decides a dataset's frames; `config()` is what the manifest records."""
+    """Everything that decides a dataset's frames; `config()` is what the manifest records.
+    The simulator's scene family (`scenes`) follows from its `_target_`."""
 
     simulator: dict  # the simulator's config node (`_target_` and options), built once per room
     seed: int
@@ -103,10 +119,21 @@ class DatasetSpec:
     shard_size: int
     rooms: tuple[str, ...] | None = None  # only these rooms (each split keeps its own); None: all
     looks_per_room: int = 1  # train frames' looks of each room (1: its own only)
+    train_rooms: int | None = None  # train and val: only the first this many training rooms; None: all
+    scenes: SceneFamily = dataclasses.field(init=False, repr=False, compare=False)
+
+    @classmethod
+    def with_defaults(cls, simulator: dict, seed: int, **options: Any) -> DatasetSpec:
+        """The spec of mode=dataset's options, those given as None taking the defaults of the
+        simulator's scene family (`SceneFamily.defaults`: the kitchens' and the houses' differ)."""
+        defaults = family_of_simulator(simulator).defaults
+        return cls(simulator=simulator, seed=seed,
+                   **{key: defaults.get(key) if value is None else value for key, value in options.items()})
 
     def __post_init__(self):
         # The simulator's default modalities do not change the frames: every frame asks for all three.
         object.__setattr__(self, "simulator", {k: v for k, v in self.simulator.items() if k != "modalities"})
+        object.__setattr__(self, "scenes", family_of_simulator(self.simulator))
         if not isinstance(self.seed, int) or self.seed < 0:
             raise ConfigError(f"seed={self.seed!r}: the dataset's seed must be a non-negative integer")
         for split in SPLIT_NAMES:
@@ -120,16 +147,27 @@ class DatasetSpec:
             raise ConfigError(f"mode.shard_size={self.shard_size}: must be at least 1")
         if not isinstance(self.looks_per_room, int) or self.looks_per_room < 1:
             raise ConfigError(f"mode.looks_per_room={self.looks_per_room!r}: must be at least 1")
+        if self.looks_per_room > 1 and not self.scenes.dresses_looks:
+            raise ConfigError(f"mode.looks_per_room={self.looks_per_room}: {self.scenes.name} have one look each: "
+                              "set mode.looks_per_room=1")
+        if self.train_rooms is not None:
+            trainable = len(self.scenes.train_scenes)
+            if isinstance(self.train_rooms, bool) or not isinstance(self.train_rooms, int) or not (
+                    1 <= self.train_rooms <= trainable):
+                raise ConfigError(f"mode.train_rooms={self.train_rooms!r}: must be in 1..{trainable}, the training "
+                                  f"{self.scenes.name}")
         if self.rooms is not None:
-            unknown = [room for room in self.rooms if room not in SCENES]
+            known = frozenset(self.scenes.scenes)
+            unknown = [room for room in self.rooms if room not in known]
             if unknown:
-                raise ConfigError(f"mode.rooms: unknown room {unknown[0]!r} (rooms are FloorPlan1..FloorPlan30)")
-            object.__setattr__(self, "rooms", tuple(room for room in SCENES if room in self.rooms))
-            for split in SPLIT_NAMES:
-                if self.per_room(split) and not self.split_rooms(split):
-                    raise ConfigError(f"mode.rooms={_override_value(self.rooms)} has no {split} room "
-                                      f"({SPLIT_ROOMS[split][0]}..{SPLIT_ROOMS[split][-1]}): add one, or set "
-                                      f"mode.{self.count_key(split)}=0")
+                raise ConfigError(f"mode.rooms: unknown room {unknown[0]!r} ({self.scenes.naming})")
+            object.__setattr__(self, "rooms", tuple(room for room in self.scenes.scenes if room in self.rooms))
+        for split in SPLIT_NAMES:
+            if self.per_room(split) and not self.split_rooms(split):
+                candidates = self._candidate_rooms(split)
+                raise ConfigError(f"mode.rooms={_override_value(self.rooms)} has no {split} room "
+                                  f"({candidates[0]}..{candidates[-1]}): add one, or set "
+                                  f"mode.{self.count_key(split)}=0")
 
     @staticmethod
     def count_key(split: str) -> str:
@@ -138,8 +176,13 @@ class DatasetSpec:
     def per_room(self, split: str) -> int:
         return getattr(self, self.count_key(split))
 
+    def _candidate_rooms(self, split: str) -> tuple[str, ...]:
+        """The family's rooms of `split`, cut to `train_rooms` for train and val."""
+        rooms = self.scenes.split_scenes(split)
+        return rooms if split == "test" or self.train_rooms is None else rooms[:self.train_rooms]
+
     def split_rooms(self, split: str) -> tuple[str, ...]:
-        return tuple(room for room in SPLIT_ROOMS[split] if self.rooms is None or room in self.rooms)
+        return tuple(room for room in self._candidate_rooms(split) if self.rooms is None or room in self.rooms)
 
     def frames(self, split: str) -> int:
         return self.per_room(split) * len(self.split_rooms(split))
@@ -157,21 +200,26 @@ class DatasetSpec:
         per_room = self.per_room(split)
         room, k = divmod(index, per_room)
         look = k * self.looks_per_room // per_room if split == "train" else 0
-        return plan_frame(self.seed, split, self.split_rooms(split)[room], k, look)
+        return plan_frame(self.seed, split, self.split_rooms(split)[room], k, look, self.scenes)
 
     def config(self) -> dict[str, Any]:
-        """The options, keyed as the command line names them (`seed`, `simulator.width`, `mode.*`)."""
+        """The options, keyed as the command line names them (`seed`, `simulator.width`, `mode.*`).
+        `mode.train_rooms` is recorded only when set, so a manifest made before it existed reads
+        the same."""
         mode = {self.count_key(split): self.per_room(split) for split in SPLIT_NAMES}
         mode["shard_size"] = self.shard_size
         mode["rooms"] = None if self.rooms is None else list(self.rooms)
         mode["looks_per_room"] = self.looks_per_room
+        if self.train_rooms is not None:
+            mode["train_rooms"] = self.train_rooms
         return json.loads(json.dumps({"seed": self.seed, "simulator": self.simulator, "mode": mode}))
 
     def command(self, out: str | Path) -> str:
-        """The command line that makes (or resumes) this dataset in `out`."""
+        """The command line that makes (or resumes) this dataset in `out` (the family's command
+        names the simulator: `_target_` is no command-line option)."""
         options = [f"{key}={_override_value(value)}" for key, value in _flat(self.config()).items()
                    if not key.rpartition(".")[2].startswith("_")]
-        return " ".join([MAKE_COMMAND, f"mode.out={out}", *options])
+        return " ".join([self.scenes.dataset_command, f"mode.out={out}", *options])
 
 
 @dataclass(frozen=True)
@@ -195,7 +243,7 @@ class FramePlan:
     episode_seed: int  # spawn seed: the objects are where that episode puts them
     pose: AgentPose
     opens: bool  # open a receptacle in view and in reach, if there is one
-    receptacle: str | None  # the receptacle whose opening pose this is: the one opened, when it can be
+    receptacle: str | None  # the thing this pose looks at (SceneFamily.looking_poses): the one opened, when it can be
     choice: float  # in [0, 1): which of the receptacles in reach is opened otherwise
     look: int = 0  # the room's look (hiprl.sim.appearance.room_appearance; 0: its own)
 
@@ -205,11 +253,11 @@ def _pose_key(pose: AgentPose) -> tuple[tuple[int, int], int, int]:
 
 
 @functools.lru_cache(maxsize=128)
-def split_poses(seed: int, split: str, scene: str) -> tuple[AgentPose, ...]:
-    """The poses `split` takes in `scene`: reachable cells x rotations x horizons; the training
-    rooms' poses are partitioned between train and val (VAL_POSE_SHARE held out for val)."""
+def split_poses(seed: int, split: str, scene: str, family: SceneFamily = KITCHENS) -> tuple[AgentPose, ...]:
+    """The poses `split` takes in `scene` (of `family`): reachable cells x rotations x horizons;
+    the training rooms' poses are partitioned between train and val (VAL_POSE_SHARE held out for val)."""
     poses = [AgentPose(cx * GRID_SIZE, cz * GRID_SIZE, rotation, horizon)
-             for cx, cz in sorted(load_layout(scene).cells) for rotation in ROTATIONS for horizon in HORIZONS]
+             for cx, cz in sorted(family.load_layout(scene).cells) for rotation in ROTATIONS for horizon in HORIZONS]
     if split == "test":
         return tuple(poses)
     held_out = np.random.default_rng([seed, _room_code(scene), _POSE_PARTITION_STREAM]).random(len(poses))
@@ -217,37 +265,41 @@ def split_poses(seed: int, split: str, scene: str) -> tuple[AgentPose, ...]:
 
 
 @functools.lru_cache(maxsize=128)
-def _opening_receptacles(seed: int, split: str, scene: str) -> tuple[tuple[str, AgentPose], ...]:
-    """(receptacle id, opening pose) of the receptacles whose opening pose `split` takes."""
-    taken = {_pose_key(pose) for pose in split_poses(seed, split, scene)}
-    return tuple((spec.object_id, spec.opening_pose) for spec in load_layout(scene).receptacles
-                 if _pose_key(spec.opening_pose) in taken)
+def _looking_poses(seed: int, split: str, scene: str, family: SceneFamily) -> tuple[tuple[str, AgentPose], ...]:
+    """(thing's id, pose) of the family's poses that look at a thing and that `split` takes."""
+    taken = {_pose_key(pose) for pose in split_poses(seed, split, scene, family)}
+    return tuple((thing, pose) for thing, pose in family.looking_poses(family.load_layout(scene))
+                 if _pose_key(pose) in taken)
 
 
-def plan_frame(seed: int, split: str, scene: str, index: int, look: int = 0) -> FramePlan:
-    """Frame `index` of `scene` in `split`, shown in `look`: a pure function of its arguments
-    (the look changes only the materials and lights, never what the frame shows)."""
+def plan_frame(seed: int, split: str, scene: str, index: int, look: int = 0,
+               family: SceneFamily = KITCHENS) -> FramePlan:
+    """Frame `index` of `scene` (of `family`) in `split`, shown in `look`: a pure function of its
+    arguments (the look changes only the materials and lights, never what the frame shows)."""
     pool = SPAWN_POOLS[split]
     rng = np.random.default_rng([seed, pool.code, _room_code(scene), _FRAME_STREAM, index])
     episode_seed = pool.seed_base + int(rng.integers(SEED_POOL_SIZE))
-    openings = _opening_receptacles(seed, split, scene)
+    looking = _looking_poses(seed, split, scene, family)
     receptacle = None
-    if openings and rng.random() < OPENING_POSE_SHARE:
-        receptacle, pose = openings[int(rng.integers(len(openings)))]
+    if looking and rng.random() < family.looking_share:
+        receptacle, pose = looking[int(rng.integers(len(looking)))]
     else:
-        poses = split_poses(seed, split, scene)
+        poses = split_poses(seed, split, scene, family)
         pose = poses[int(rng.integers(len(poses)))]
-    return FramePlan(scene, episode_seed, pose, bool(rng.random() < OPEN_SHARE), receptacle, float(rng.random()),
-                     look)
+    return FramePlan(scene, episode_seed, pose, bool(rng.random() < family.open_share), receptacle,
+                     float(rng.random()), look)
 
 
 # -- rendering ----------------------------------------------------------------------------------
 
 
-def label_maps(segmentation: np.ndarray, instance_ids: Sequence[str]) -> tuple[np.ndarray, np.ndarray]:
-    """Per-pixel IQUAD class index and frame instance number (1.. in the simulator's instance
-    order; 0 where the class is background) of a simulator segmentation."""
-    class_of = np.array([CLASS_INDEX.get(iquad_class_of_instance(i), 0) for i in instance_ids], dtype=np.uint8)
+def label_maps(segmentation: np.ndarray, instance_ids: Sequence[str],
+               vocabulary: Vocabulary) -> tuple[np.ndarray, np.ndarray]:
+    """Per-pixel label (hiprl.perception.labels: an index into the vocabulary's label classes) and
+    frame instance number (1.. in the simulator's instance order; 0 where the label is
+    background) of a simulator segmentation."""
+    index = {name: label for label, name in enumerate(label_classes(vocabulary))}
+    class_of = np.array([index.get(class_in_vocabulary(i, vocabulary), 0) for i in instance_ids], dtype=np.uint8)
     classes = class_of[segmentation]
     shown = np.unique(segmentation[classes > 0])
     number = np.zeros(len(instance_ids), dtype=np.int16)
@@ -265,11 +317,11 @@ def _open_in_reach(simulator: Any, plan: FramePlan) -> str:
 
 
 def render_frame(simulator: Any, plan: FramePlan) -> dict[str, Any]:
-    """One frame's arrays, from a simulator of `plan.scene`."""
+    """One frame's arrays, from a simulator of `plan.scene`, labelled in its vocabulary."""
     simulator.reset(plan.episode_seed, plan.pose)
     opened = _open_in_reach(simulator, plan) if plan.opens else ""
     observation = simulator.observe(MODALITIES)
-    classes, instances = label_maps(observation.segmentation, observation.instance_ids)
+    classes, instances = label_maps(observation.segmentation, observation.instance_ids, simulator.vocabulary)
     pose = plan.pose
     return {
         "rgb": observation.rgb,
@@ -314,7 +366,7 @@ class Manifest:
     """`manifest.json`: what the folder holds and the options that made it."""
 
     version: int
-    classes: list[str]  # IQUAD_CLASSES when it was made: index i of `classes` arrays is classes[i]
+    classes: list[str]  # the labels of the simulator's vocabulary: index i of `classes` arrays is classes[i]
     image_size: list[int]  # [height, width]
     seed: int
     frames: dict[str, int]  # per split
@@ -337,7 +389,7 @@ class Manifest:
             return cls(**json.loads(path.read_text()))
         except (ValueError, TypeError) as error:
             raise ConfigError(f"{path} is not a perception dataset manifest ({str(error).splitlines()[0]}): "
-                              f"delete {root} and make it again with {MAKE_COMMAND} mode.out={root}") from None
+                              f"delete {root} and make it again with {DATASET_COMMAND} mode.out={root}") from None
 
 
 def _replace(path: Path, data: bytes) -> None:
@@ -397,10 +449,10 @@ def _override_value(value: Any) -> str:
 def _check_resumable(root: Path, previous: Manifest, spec: DatasetSpec) -> None:
     """Refuse to add to a folder made with other options, naming the first difference."""
     fix = f"choose another mode.out, or delete {root} to make it again"
-    if previous.version != FORMAT_VERSION or previous.classes != list(IQUAD_CLASSES):
+    if previous.version != FORMAT_VERSION or previous.classes != list(label_classes(spec.scenes.vocabulary)):
         raise ConfigError(f"{root} holds a dataset of format version {previous.version} with "
-                          f"{len(previous.classes)} classes, not version {FORMAT_VERSION} with IQUAD's "
-                          f"{len(IQUAD_CLASSES)}: {fix}")
+                          f"{len(previous.classes)} classes, not version {FORMAT_VERSION} with "
+                          f"{describe_labels(spec.scenes.vocabulary)}: {fix}")
     old, new = _flat(previous.config), _flat(spec.config())
     for key in [*new, *(key for key in old if key not in new)]:
         if old.get(key, "<unset>") != new.get(key, "<unset>"):
@@ -447,7 +499,8 @@ def build_dataset(out: str | Path, spec: DatasetSpec, make_simulator: Callable[.
     try:
         first = simulators.get(spec.frame_plan(shards[0].split, 0).scene)  # a bad simulator option fails here
         manifest = Manifest(
-            version=FORMAT_VERSION, classes=list(IQUAD_CLASSES), image_size=[first.height, first.width],
+            version=FORMAT_VERSION, classes=list(label_classes(spec.scenes.vocabulary)),
+            image_size=[first.height, first.width],
             seed=spec.seed, frames={split: spec.frames(split) for split in SPLIT_NAMES},
             rooms={split: list(spec.split_rooms(split)) if spec.frames(split) else [] for split in SPLIT_NAMES},
             shards=[{"split": s.split, "file": s.file, "frames": s.frames, "sha256": None} for s in shards],
@@ -484,27 +537,27 @@ def build_dataset(out: str | Path, spec: DatasetSpec, make_simulator: Callable[.
 
 
 def open_dataset(root: str | Path, image_size: Sequence[int] | None = None) -> Manifest:
-    """The manifest of a complete dataset whose shards all match their checksums, made for
-    IQUAD_CLASSES (and `image_size`, (height, width), when given); otherwise a one-line ConfigError
-    naming the problem and the command that fixes it."""
+    """The manifest of a complete dataset whose shards all match their checksums, labelled in a
+    vocabulary's classes (hiprl.perception.labels) and made at `image_size`, (height, width), when
+    given; otherwise a one-line ConfigError naming the problem and the command that fixes it."""
     root = Path(root)
     if not root.is_dir():
-        raise ConfigError(f"no perception dataset at {root}: make it with {MAKE_COMMAND} mode.out={root}")
+        raise ConfigError(f"no perception dataset at {root}: make it with {DATASET_COMMAND} mode.out={root}")
     manifest = Manifest.read(root)
     if manifest is None:
         raise ConfigError(f"{root} has no {MANIFEST_NAME}, so it is not a perception dataset: "
-                          f"make one with {MAKE_COMMAND} mode.out={root}")
+                          f"make one with {DATASET_COMMAND} mode.out={root}")
     remake = f"delete {root} and make it again with {manifest.command}"
     if manifest.version != FORMAT_VERSION:
         raise ConfigError(f"{root} has dataset format version {manifest.version}, this hiprl reads "
                           f"{FORMAT_VERSION}: {remake}")
-    if manifest.classes != list(IQUAD_CLASSES):
-        raise ConfigError(f"{root} was made for other classes ({len(manifest.classes)}, not IQUAD's "
-                          f"{len(IQUAD_CLASSES)}): {remake}")
+    if vocabulary_of_labels(manifest.classes) is None:
+        known = " or ".join(describe_labels(vocabulary) for vocabulary in VOCABULARIES.values())
+        raise ConfigError(f"{root} was made for other classes ({len(manifest.classes)}, not {known}): {remake}")
     if image_size is not None and list(manifest.image_size) != list(image_size):
         (height, width), (made_height, made_width) = image_size, manifest.image_size
         raise ConfigError(f"{root} holds {made_height}x{made_width} frames, not {height}x{width}: make a "
-                          f"dataset at that size in a new folder with {MAKE_COMMAND} mode.out=<new folder> "
+                          f"dataset at that size in a new folder with {DATASET_COMMAND} mode.out=<new folder> "
                           f"simulator.height={height} simulator.width={width}")
     if not manifest.complete:
         raise ConfigError(f"{root} is incomplete (its run was stopped): finish it with {manifest.command}")
@@ -521,7 +574,7 @@ def open_dataset(root: str | Path, image_size: Sequence[int] | None = None) -> M
 
 class FrameDataset(torch.utils.data.Dataset):
     """One split of a perception dataset, a dict of tensors per frame: `rgb` float [3, H, W] in 0..1,
-    `depth` float [1, H, W] metres, `classes` long [H, W] (IQUAD_CLASSES indices), `instances` long
+    `depth` float [1, H, W] metres, `classes` long [H, W] (indices into `manifest.classes`), `instances` long
     [H, W] (0: none), `pose` float [4] (x, z, rotation, horizon). `scenes` names each frame's room.
 
     The folder is validated on construction (open_dataset). A shard is decompressed the first

@@ -18,6 +18,7 @@ from hiprl.knowledge.records import Box3D
 from hiprl.ontology import IQUAD, SMALL_OBJECT_CLASSES, class_of_instance
 from hiprl.perception.colour import colour_feature
 from hiprl.perception.geometry import Intrinsics, backproject
+from hiprl.perception.labels import class_in_vocabulary
 from hiprl.sim.types import AgentPose, Observation
 
 
@@ -91,8 +92,7 @@ def depth_estimator_of(detector: Detector) -> DepthEstimator:
 
 def iquad_class_of_instance(instance_id: str) -> str | None:
     """IQUAD class of a simulator id ("Cabinet|+00.68|+02.02|-02.46", "Mug|1"), None if outside IQUAD."""
-    object_class = class_of_instance(instance_id)
-    return object_class if object_class in IQUAD.classes else None
+    return class_in_vocabulary(instance_id, IQUAD)
 
 
 def box_of_pixels(pixels: np.ndarray, depth: np.ndarray, pose: AgentPose, intrinsics: Intrinsics,

@@ -10,8 +10,15 @@ depth exactly as the GT detector lifts its masks with the true depth
 the agent knows comes from the simulator's depth camera.
 
 Weights are a self-describing torch file (`WEIGHTS_FORMAT`) written by
-`python -m hiprl mode=perception_train`; they carry the class list and image
-size they were trained for, checked when the detector is built.
+`python -m hiprl mode=perception_train`; they carry the class list (the labels
+of one vocabulary, hiprl.perception.labels), the vocabulary's name and the image
+size they were trained for. The detector is built for the vocabulary of the
+simulator it will see (IQUAD's kitchens by default, EQA's houses with
+`simulator=house`): with no checkpoint named it loads that vocabulary's shipped
+weights (`SHIPPED_WEIGHTS`), and weights for another vocabulary's classes or
+another image size are refused when it is built, in one line naming the
+commands that make the right ones. Detections are named in the vocabulary's
+classes and carry the colour feature of their pixels, as the GT detector's do.
 """
 
 from __future__ import annotations
@@ -25,9 +32,11 @@ import torch
 
 from hiprl.artifacts import CheckpointError, read_checkpoint
 from hiprl.errors import ConfigError
-from hiprl.ontology import IQUAD_CLASSES
+from hiprl.ontology import EQA, IQUAD, Vocabulary
+from hiprl.perception.colour import colour_feature
 from hiprl.perception.detector import DepthEstimator, Detection, box_of_pixels
 from hiprl.perception.geometry import Intrinsics
+from hiprl.perception.labels import describe_labels, label_classes, vocabulary_of_labels
 from hiprl.perception.networks import (
     Instance,
     PerceptionNetwork,
@@ -36,27 +45,41 @@ from hiprl.perception.networks import (
     floor_inverse_depth,
     fused_for_inference,
 )
+from hiprl.perception.scenes import family_of_vocabulary
 from hiprl.resources import PACKAGE_DIR
 from hiprl.sim.types import Observation
 
 WEIGHTS_FORMAT = "hiprl-perception/1"
-DEFAULT_WEIGHTS = PACKAGE_DIR / "perception" / "weights" / "perception.pt"
+WEIGHTS_DIR = PACKAGE_DIR / "perception" / "weights"
+#: The weights `perception=learned` loads when no checkpoint is named, by vocabulary.
+SHIPPED_WEIGHTS: dict[str, Path] = {IQUAD.name: WEIGHTS_DIR / "perception.pt",
+                                    EQA.name: WEIGHTS_DIR / "perception_eqa.pt"}
 TRAIN_COMMAND = "python -m hiprl mode=perception_train"
-DATASET_COMMAND = "python -m hiprl mode=dataset"
 
 
-def load_perception_weights(path: str | Path,
-                            image_size: Sequence[int] | None = None) -> tuple[PerceptionNetwork, dict[str, Any]]:
+def shipped_weights(vocabulary: Vocabulary) -> Path:
+    """Where the package's weights for a vocabulary's classes are (or go)."""
+    return SHIPPED_WEIGHTS[vocabulary.name]
+
+
+def load_perception_weights(path: str | Path, image_size: Sequence[int] | None = None,
+                            vocabulary: Vocabulary = IQUAD) -> tuple[PerceptionNetwork, dict[str, Any]]:
     """The trained network (eval mode) and the file's contents. CheckpointError, one line
-    ending in the command that makes weights, when the file is missing, unreadable, of
-    another format, for other classes or (when `image_size` is given) another image size."""
+    ending in the commands that make weights, when the file is missing, unreadable, of
+    another format, for another vocabulary's classes or (when `image_size` is given) another
+    image size."""
     path = Path(path)
-    how = (f"make weights with `{DATASET_COMMAND}` then `{TRAIN_COMMAND}`, and copy its perception.pt to "
-           f"{DEFAULT_WEIGHTS} or name it with perception.checkpoint=PATH")
+    dataset = family_of_vocabulary(vocabulary).dataset_command
+    how = (f"make weights for {describe_labels(vocabulary)} with `{dataset} mode.out=DIR` then "
+           f"`{TRAIN_COMMAND} mode.dataset=DIR`, and copy its perception.pt to {shipped_weights(vocabulary)} "
+           f"or name it with perception.checkpoint=PATH")
     contents = read_checkpoint(path, WEIGHTS_FORMAT, how, what="perception weights", weights_only=True)
-    if list(contents.get("classes", ())) != list(IQUAD_CLASSES):
-        raise CheckpointError(f"{path} was trained for the classes {list(contents.get('classes', ()))}, "
-                              f"not hiprl's {len(IQUAD_CLASSES)} IQUAD classes: {how}")
+    classes = list(contents.get("classes", ()))
+    if classes != list(label_classes(vocabulary)):
+        trained = vocabulary_of_labels(classes)
+        what = describe_labels(trained) if trained is not None else f"the classes {classes}"
+        raise CheckpointError(f"{path} was trained for {what}, not {describe_labels(vocabulary)} "
+                              f"(the simulator's): {how}")
     trained_size = list(contents.get("image_size", ()))
     if len(trained_size) != 2:
         raise CheckpointError(f"{path} does not say the image size it was trained on: {how}")
@@ -65,7 +88,7 @@ def load_perception_weights(path: str | Path,
         size = f"simulator.height={height} simulator.width={width}"
         raise CheckpointError(f"{path} was trained on {'x'.join(map(str, trained_size))} images, not {height}x{width} "
                               f"(the simulator's height x width): make weights for that size with "
-                              f"`{DATASET_COMMAND} mode.out=DIR {size}` then `{TRAIN_COMMAND} mode.dataset=DIR {size}`")
+                              f"`{dataset} mode.out=DIR {size}` then `{TRAIN_COMMAND} mode.dataset=DIR {size}`")
     try:
         network = PerceptionNetwork(PerceptionNetworkConfig.from_dict(contents["network"]))
         network.load_state_dict(contents["state_dict"])
@@ -78,10 +101,13 @@ def load_perception_weights(path: str | Path,
 class LearnedDetector:
     """Detections from RGB and pose: the trained network's instances lifted with its depth.
 
-    `checkpoint`: the weights file to load (default: the weights shipped in the package).
-    `image_size`: (height, width) the simulator renders; the weights must be
-    for that size. Instances below `min_score` (centre confidence times class
-    probability) or `min_pixels` pixels are dropped; `centre_threshold`,
+    `checkpoint`: the weights file to load (default: the weights shipped in the
+    package for `vocabulary`). `image_size`: (height, width) the simulator
+    renders; the weights must be for that size. `vocabulary`: the classes of the
+    simulator's scenes (the config reads it from the simulator's class,
+    hiprl.perception.labels.simulator_vocabulary); the weights must be for them,
+    and detections are named in them. Instances below `min_score` (centre
+    confidence times class probability) or `min_pixels` pixels are dropped; `centre_threshold`,
     `centre_kernel` and `max_centres` choose the instance centres
     (`extract_instances`). With a `depth_estimator` (the depth camera's,
     `perception=learned_masks`) masks are lifted with its depth instead of the
@@ -90,9 +116,10 @@ class LearnedDetector:
 
     depth_modalities: tuple[str, ...] = ("rgb",)
 
-    def __init__(self, checkpoint: str | None = None, image_size: Sequence[int] | None = None, min_pixels: int = 4,
-                 min_score: float = 0.2, centre_threshold: float = 0.1, centre_kernel: int = 3,
-                 max_centres: int = 32, depth_estimator: DepthEstimator | None = None):
+    def __init__(self, checkpoint: str | None = None, image_size: Sequence[int] | None = None,
+                 vocabulary: Vocabulary = IQUAD, min_pixels: int = 4, min_score: float = 0.2,
+                 centre_threshold: float = 0.1, centre_kernel: int = 3, max_centres: int = 32,
+                 depth_estimator: DepthEstimator | None = None):
         if min_pixels < 1:
             raise ValueError(f"min_pixels must be at least 1, got {min_pixels}")
         if not 0.0 <= min_score <= 1.0:
@@ -101,8 +128,12 @@ class LearnedDetector:
             raise ValueError(f"centre_kernel must be an odd number of pixels, got {centre_kernel}")
         if max_centres < 1:
             raise ValueError(f"max_centres must be at least 1, got {max_centres}")
-        self.checkpoint = Path(checkpoint) if checkpoint is not None else DEFAULT_WEIGHTS
-        network, contents = load_perception_weights(self.checkpoint, image_size)
+        if not isinstance(vocabulary, Vocabulary):
+            raise ConfigError(f"perception.vocabulary={vocabulary!r}: expected a hiprl.ontology.Vocabulary "
+                              "(conf/perception/learned.yaml reads the simulator's)")
+        self.checkpoint = Path(checkpoint) if checkpoint is not None else shipped_weights(vocabulary)
+        network, contents = load_perception_weights(self.checkpoint, image_size, vocabulary)
+        self.classes: tuple[str, ...] = label_classes(vocabulary)
         self.network = fused_for_inference(network)
         self.image_size: tuple[int, int] = tuple(contents["image_size"])
         self.min_pixels, self.min_score = min_pixels, min_score
@@ -146,16 +177,17 @@ class LearnedDetector:
             depth = self.depth_estimator.depth(observation, intrinsics)
             if depth is None:
                 raise ValueError("the learned detector's depth_estimator gave no depth for this observation")
+        rgb = observation.rgb.reshape(-1, 3)
         detections = []
         for instance in instances:
             if instance.score < self.min_score:
                 continue
-            lifted = box_of_pixels(np.flatnonzero(instance.mask), depth, observation.pose, intrinsics,
-                                   self.min_pixels)
+            instance_pixels = np.flatnonzero(instance.mask)
+            lifted = box_of_pixels(instance_pixels, depth, observation.pose, intrinsics, self.min_pixels)
             if lifted is not None:
                 box, pixels, point = lifted
-                detections.append(Detection(IQUAD_CLASSES[instance.object_class], box, instance.score, pixels,
-                                            point=point))
+                detections.append(Detection(self.classes[instance.object_class], box, instance.score, pixels,
+                                            point=point, colour=colour_feature(rgb[instance_pixels])))
         return detections
 
     def depth(self, observation: Observation, intrinsics: Intrinsics) -> np.ndarray:

@@ -8,7 +8,8 @@ the network reads metric scale from geometry instead of guessing it from a
 room's look, which differs between rooms.
 
 One residual encoder (strided stages of residual blocks) feeds two decoders:
-- segmentation: per-pixel logits over `IQUAD_CLASSES`, an instance-centre
+- segmentation: per-pixel logits over a vocabulary's labels (`IQUAD_CLASSES`
+  for the kitchens; hiprl.perception.labels), an instance-centre
   heatmap and per-pixel offsets to the centre of the pixel's instance
   (Panoptic-DeepLab's instance head);
 - depth: log-depth in metres, from up-projection blocks in the spirit of
@@ -52,7 +53,9 @@ from hiprl.sim.types import CAMERA_HEIGHT
 
 @dataclass(frozen=True)
 class PerceptionNetworkConfig:
-    classes: int = len(IQUAD_CLASSES)  # per-pixel classes, background (index 0) included
+    # Per-pixel classes, background (index 0) included. None only in training settings: the
+    # training dataset's class list decides it (hiprl.perception.training).
+    classes: int | None = len(IQUAD_CLASSES)
     stem_width: int = 16  # channels of the full-resolution stem
     stage_widths: tuple[int, ...] = (32, 48, 96, 128)  # encoder stages, each halving the resolution
     stage_blocks: tuple[int, ...] = (1, 2, 2, 2)  # residual blocks per stage
@@ -67,8 +70,8 @@ class PerceptionNetworkConfig:
         for name, values in widths.items():
             if not values or any(not isinstance(v, int) or v < 1 for v in values):
                 raise ConfigError(f"network.{name}={list(values)}: expected positive integers")
-        if self.classes < 2:
-            raise ConfigError(f"network.classes={self.classes}: needs background and at least one class")
+        if self.classes is not None and (not isinstance(self.classes, int) or self.classes < 2):
+            raise ConfigError(f"network.classes={self.classes!r}: needs background and at least one class")
         if len(self.stage_blocks) != len(self.stage_widths):
             raise ConfigError(f"network.stage_blocks has {len(self.stage_blocks)} entries, "
                               f"stage_widths {len(self.stage_widths)}: one each per stage")
@@ -188,6 +191,8 @@ class PerceptionNetwork(nn.Module):
 
     def __init__(self, config: PerceptionNetworkConfig):
         super().__init__()
+        if config.classes is None:
+            raise ConfigError("network.classes is unset: a network needs its number of classes")
         self.config = config
         self.stem = nn.Sequential(_conv_bn(4, config.stem_width, 3), nn.ReLU())
         stages, width = [], config.stem_width

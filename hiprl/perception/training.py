@@ -5,8 +5,12 @@ Every hyperparameter is a field of `PerceptionTrainingConfig`, mirrored by
 `mode.settings=NAME`); any one is overridden as `+mode.training.KEY=VALUE`
 (`+mode.training.network.KEY=...`, `+mode.training.augmentation.KEY=...`).
 
-The network sees each frame's image and its camera's pitch (the pose's
-horizon, as `floor_inverse_depth`), as the learned detector gives them.
+The network's classes are the dataset's: its manifest's class list, the
+labels of one vocabulary (hiprl.perception.labels: IQUAD's for the kitchens,
+EQA's for the houses), so `network.classes` is left unset (null) and the
+weights record the list and the vocabulary's name. The network sees each
+frame's image and its camera's pitch (the pose's horizon, as
+`floor_inverse_depth`), as the learned detector gives them.
 The loop, in order: class weights from the training frames' pixel counts;
 then per step a batch (shuffled per epoch), colour jitter and horizontal
 flips (flipping every target with the image, so geometry stays right), the
@@ -24,13 +28,15 @@ weights of an uninterrupted one.
 
 Outputs in the run directory: `training_checkpoint.pt` (to resume),
 `learning_curve.jsonl`/`.csv` (training rows every `log_every` steps,
-validation rows every epoch) and `perception.pt`, the final weights that
-`hiprl.perception.learned.LearnedDetector` loads (`weights_only=True`).
+validation rows every epoch, with a recall column per class) and
+`perception.pt`, the final weights that `hiprl.perception.learned.LearnedDetector`
+loads (`weights_only=True`).
 """
 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import json
 import math
 import time
@@ -50,14 +56,16 @@ from tqdm import tqdm
 from hiprl.artifacts import CurveWriter, ExperimentLogger, read_checkpoint, save_checkpoint
 from hiprl.config import from_mapping
 from hiprl.errors import ConfigError
-from hiprl.ontology import IQUAD_CLASSES
-from hiprl.perception.learned import DATASET_COMMAND, WEIGHTS_FORMAT
+from hiprl.ontology import IQUAD_CLASSES, Vocabulary
+from hiprl.perception.labels import VOCABULARIES, describe_labels, vocabulary_of_labels
+from hiprl.perception.learned import WEIGHTS_FORMAT
 from hiprl.perception.networks import (
     PerceptionNetwork,
     PerceptionNetworkConfig,
     floor_inverse_depth,
     instance_targets,
 )
+from hiprl.perception.scenes import DATASET_COMMAND
 from hiprl.resources import CONF_DIR
 from hiprl.sim.render import intrinsics
 
@@ -66,11 +74,13 @@ TRAINING_FORMAT = "hiprl-perception-training/1"
 TRAINING_CHECKPOINT = "training_checkpoint.pt"
 WEIGHTS_NAME = "perception.pt"
 LOSSES: tuple[str, ...] = ("loss", "class_loss", "centre_loss", "offset_loss", "depth_loss")
-CURVE_FIELDS: tuple[str, ...] = (
-    "step", "epoch", "wall_seconds", "learning_rate", *LOSSES,
-    "val_mean_iou", "val_mean_recall", "val_depth_abs_rel", "val_depth_rmse", "val_depth_delta1",
-    *(f"val_recall_{name}" for name in IQUAD_CLASSES),
-)
+
+
+def curve_fields(classes: Sequence[str]) -> tuple[str, ...]:
+    """The learning curve's columns for a network of these classes."""
+    return ("step", "epoch", "wall_seconds", "learning_rate", *LOSSES,
+            "val_mean_iou", "val_mean_recall", "val_depth_abs_rel", "val_depth_rmse", "val_depth_delta1",
+            *(f"val_recall_{name}" for name in classes))
 
 
 def _check_field_types(config: Any, where: str) -> None:
@@ -131,7 +141,8 @@ class PerceptionTrainingConfig:
     depth_loss_weight: float = 1.0
     depth_scale_invariant_weight: float = 0.5  # variance of the log-depth error per image (relative depth)
     augmentation: AugmentationConfig = field(default_factory=AugmentationConfig)
-    network: PerceptionNetworkConfig = field(default_factory=PerceptionNetworkConfig)
+    # classes unset: the training dataset's
+    network: PerceptionNetworkConfig = field(default_factory=functools.partial(PerceptionNetworkConfig, classes=None))
     checkpoint_every: int = 200  # steps; every epoch's end is a checkpoint too
     log_every: int = 20  # steps averaged into one learning-curve row
     loader_workers: int = 0  # DataLoader processes; the order of batches does not depend on it
@@ -157,9 +168,22 @@ class PerceptionTrainingConfig:
         if self.final_learning_rate > self.learning_rate:
             raise ConfigError(f"training.final_learning_rate={self.final_learning_rate}: must not exceed "
                               f"learning_rate={self.learning_rate}")
-        if self.network.classes != len(IQUAD_CLASSES):
-            raise ConfigError(f"network.classes={self.network.classes}: the datasets label "
-                              f"{len(IQUAD_CLASSES)} IQUAD classes (background included)")
+
+    def for_classes(self, classes: Sequence[str]) -> tuple[PerceptionTrainingConfig, Vocabulary]:
+        """These settings with the network's classes those of a dataset's class list, and the
+        vocabulary the list labels; a one-line ConfigError for a list of no vocabulary, or a
+        `network.classes` set to another number."""
+        vocabulary = vocabulary_of_labels(classes)
+        if vocabulary is None:
+            known = " or ".join(describe_labels(v) for v in VOCABULARIES.values())
+            raise ConfigError(f"the dataset labels {len(classes)} classes ({', '.join(classes)}), not {known}: "
+                              f"make one with `{DATASET_COMMAND}`")
+        if self.network.classes not in (None, len(classes)):
+            raise ConfigError(f"network.classes={self.network.classes}: the dataset labels "
+                              f"{describe_labels(vocabulary)} (background included); leave it unset (null) "
+                              "to take the dataset's")
+        network = dataclasses.replace(self.network, classes=len(classes))
+        return dataclasses.replace(self, network=network), vocabulary
 
     def to_dict(self) -> dict[str, Any]:
         return json.loads(json.dumps(dataclasses.asdict(self)))
@@ -278,9 +302,11 @@ def perception_losses(outputs: dict[str, torch.Tensor], batch: dict[str, torch.T
             "depth_loss": depth_loss}
 
 
-def evaluate(network: PerceptionNetwork, frames: Dataset, batch_size: int, loader_workers: int) -> dict[str, Any]:
+def evaluate(network: PerceptionNetwork, frames: Dataset, batch_size: int, loader_workers: int,
+             class_names: Sequence[str]) -> dict[str, Any]:
     """Pixel metrics on `frames`: mean IoU over the classes present (in truth or prediction),
-    per-class recall, and depth abs-rel, RMSE and delta<1.25 over pixels with a true depth."""
+    per-class recall (keyed by `class_names`, the network's classes), and depth abs-rel, RMSE and
+    delta<1.25 over pixels with a true depth."""
     classes = network.config.classes
     confusion = torch.zeros(classes * classes, dtype=torch.int64)
     absolute_relative = squared = within = pixels = 0.0
@@ -302,7 +328,7 @@ def evaluate(network: PerceptionNetwork, frames: Dataset, batch_size: int, loade
     confusion = confusion.reshape(classes, classes).double()
     hits, truths, predictions = confusion.diag(), confusion.sum(dim=1), confusion.sum(dim=0)
     union = truths + predictions - hits
-    recall = {name: (hits[i] / truths[i]).item() if truths[i] > 0 else None for i, name in enumerate(IQUAD_CLASSES)}
+    recall = {name: (hits[i] / truths[i]).item() if truths[i] > 0 else None for i, name in enumerate(class_names)}
     present = [value for value in recall.values() if value is not None]
     return {
         "val_mean_iou": (hits[union > 0] / union[union > 0]).mean().item(),
@@ -330,15 +356,18 @@ class PerceptionTrainingResult:
     weights: Path  # the final weights file
     steps: int
     metrics: dict[str, Any]  # the last validation's
+    vocabulary: Vocabulary  # whose classes the weights are for
 
 
 def train_perception(config: PerceptionTrainingConfig, train_frames: Dataset, val_frames: Dataset,
                      run_dir: str | Path, logger: ExperimentLogger | None = None,
-                     command: str = "") -> PerceptionTrainingResult:
+                     command: str = "", classes: Sequence[str] = IQUAD_CLASSES) -> PerceptionTrainingResult:
     """Train on `train_frames`, validate on `val_frames` every epoch, resume from `run_dir`'s
     checkpoint when it holds one, and write the final weights (recording `command`). Frames are dicts of `rgb`
     (3, H, W) in 0..1, `depth` (1, H, W) metres, `classes` and `instances` (H, W) int64 and
-    `pose` (4,): x, z, rotation, horizon, as `FrameDataset` yields them."""
+    `pose` (4,): x, z, rotation, horizon, as `FrameDataset` yields them; `classes` is their label
+    list (a `FrameDataset`'s `manifest.classes`), which the network predicts."""
+    config, vocabulary = config.for_classes(classes)
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
     if len(train_frames) == 0 or len(val_frames) == 0:
@@ -363,7 +392,7 @@ def train_perception(config: PerceptionTrainingConfig, train_frames: Dataset, va
         return final_fraction + (1.0 - final_fraction) * 0.5 * (1.0 + math.cos(math.pi * min(progress, 1.0)))
 
     scheduler = torch.optim.lr_scheduler.LambdaLR(optimizer, learning_rate_factor)
-    curves = CurveWriter(run_dir, CURVE_FIELDS, "step", logger)
+    curves = CurveWriter(run_dir, curve_fields(classes), "step", logger)
     checkpoint_path = run_dir / TRAINING_CHECKPOINT
     step, wall_seconds, window, metrics = 0, 0.0, {name: 0.0 for name in (*LOSSES, "steps")}, {}
     # What a resumed run must share with the one that wrote the checkpoint.
@@ -409,7 +438,7 @@ def train_perception(config: PerceptionTrainingConfig, train_frames: Dataset, va
                 window = {name: 0.0 for name in window}
             end_of_epoch = step % steps_per_epoch == 0
             if end_of_epoch:
-                metrics = evaluate(network, val_frames, config.batch_size, config.loader_workers)
+                metrics = evaluate(network, val_frames, config.batch_size, config.loader_workers, classes)
                 curves.write({**row, **metrics})
                 progress.set_postfix(miou=f"{metrics['val_mean_iou']:.3f}",
                                      abs_rel=f"{metrics['val_depth_abs_rel']:.3f}")
@@ -423,11 +452,11 @@ def train_perception(config: PerceptionTrainingConfig, train_frames: Dataset, va
     progress.close()
     weights_path = run_dir / WEIGHTS_NAME
     save_checkpoint(weights_path, checkpoint_format=WEIGHTS_FORMAT, contents={
-        "state_dict": network.state_dict(), "network": config.network.to_dict(), "classes": list(IQUAD_CLASSES),
-        "image_size": image_size, "command": command, "training": config.to_dict(), "steps": step,
-        "train_frames": len(train_frames), "val_frames": len(val_frames), "metrics": metrics,
+        "state_dict": network.state_dict(), "network": config.network.to_dict(), "classes": list(classes),
+        "vocabulary": vocabulary.name, "image_size": image_size, "command": command, "training": config.to_dict(),
+        "steps": step, "train_frames": len(train_frames), "val_frames": len(val_frames), "metrics": metrics,
     })
-    return PerceptionTrainingResult(weights_path, step, metrics)
+    return PerceptionTrainingResult(weights_path, step, metrics, vocabulary)
 
 
 def dataset_splits(root: str, image_size: Sequence[int]) -> tuple[Dataset, Dataset]:

@@ -20,7 +20,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from hiprl.learning.training import TrainingSettings, train_controller
 from hiprl.perception.dataset import DatasetSpec, build_dataset
-from hiprl.perception.learned import DEFAULT_WEIGHTS
+from hiprl.perception.learned import shipped_weights
 from hiprl.perception.training import dataset_splits, load_training_config, train_perception
 from hiprl.runner.build import build, build_simulator
 
@@ -62,16 +62,17 @@ def train_mode(cfg: DictConfig, settings: str | None = None, resume: str | None 
     return summary
 
 
-def dataset_mode(cfg: DictConfig, *, out: str, frames_per_room: int, val_frames_per_room: int,
-                 test_frames_per_room: int, shard_size: int, looks_per_room: int, rooms: list[str] | None,
-                 progress: bool) -> dict:
-    """`mode=dataset` (options: conf/mode/dataset.yaml): renders the perception dataset with the
-    configured simulator (its resolution and renderer) and the top-level seed."""
-    spec = DatasetSpec(
-        simulator=OmegaConf.to_container(cfg.simulator, resolve=True), seed=cfg.seed,
+def dataset_mode(cfg: DictConfig, *, out: str, frames_per_room: int | None, val_frames_per_room: int | None,
+                 test_frames_per_room: int | None, shard_size: int, looks_per_room: int | None,
+                 train_rooms: int | None, rooms: list[str] | None, progress: bool) -> dict:
+    """`mode=dataset` (options: conf/mode/dataset.yaml): renders the perception dataset of the
+    configured simulator's scenes (its resolution and renderer) with the top-level seed; options
+    left null take the defaults of the simulator's scene family."""
+    spec = DatasetSpec.with_defaults(
+        OmegaConf.to_container(cfg.simulator, resolve=True), cfg.seed,
         frames_per_room=frames_per_room, val_frames_per_room=val_frames_per_room,
         test_frames_per_room=test_frames_per_room, shard_size=shard_size,
-        rooms=None if rooms is None else tuple(rooms), looks_per_room=looks_per_room,
+        rooms=None if rooms is None else tuple(rooms), looks_per_room=looks_per_room, train_rooms=train_rooms,
     )
     summary = build_dataset(out, spec, simulator_factory(cfg), progress=progress)
     speed = f", {summary['frames_per_second']} frames/s" if summary["rendered"] else ""
@@ -83,22 +84,25 @@ def dataset_mode(cfg: DictConfig, *, out: str, frames_per_room: int, val_frames_
 def perception_train_mode(cfg: DictConfig, dataset: str, settings: str = "default",
                           training: dict | None = None) -> dict:
     """`mode=perception_train`: trains the perception network on `dataset` (frames of the
-    simulator's size, which the weights are then for) into the Hydra output directory,
-    resuming there when it holds a checkpoint."""
+    simulator's size, which the weights are then for; its classes, those of the dataset's
+    manifest) into the Hydra output directory, resuming there when it holds a checkpoint."""
     config = load_training_config(settings, OmegaConf.to_container(OmegaConf.create(training or {})))
     train_frames, val_frames = dataset_splits(dataset, [cfg.simulator.height, cfg.simulator.width])
+    classes = train_frames.manifest.classes
+    config.for_classes(classes)  # a dataset of other classes than the settings' fails before the logger starts
     hydra_config = HydraConfig.get()
     run_dir = Path(hydra_config.runtime.output_dir)
     command = " ".join(["python -m hiprl", *hydra_config.overrides.task])
     logger = build(cfg.logger)
     logger.start(run_dir, name=run_dir.name, config={"training": config.to_dict(), "dataset": str(dataset)})
     try:
-        result = train_perception(config, train_frames, val_frames, run_dir, logger, command)
+        result = train_perception(config, train_frames, val_frames, run_dir, logger, command, classes)
         summary = {"weights": str(result.weights), "steps": result.steps, "command": command, **result.metrics}
         (run_dir / "perception_training.json").write_text(json.dumps(summary, indent=2) + "\n")
         logger.summary(summary)
     finally:
         logger.finish()
-    print(f"trained perception for {result.steps} steps: {result.weights} (perception=learned loads "
-          f"{DEFAULT_WEIGHTS}, or perception.checkpoint={result.weights})")
+    print(f"trained perception for {result.steps} steps: {result.weights} (perception=learned on "
+          f"{result.vocabulary.name.upper()}'s scenes loads {shipped_weights(result.vocabulary)}, "
+          f"or perception.checkpoint={result.weights})")
     return summary

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import hashlib
 import json
 import shlex
 import shutil
@@ -225,6 +226,26 @@ def test_frames_are_drawn_from_the_seed():
         plan_frame(1, "train", TRAIN_ROOM, k) for k in range(20)]
 
 
+def test_the_kitchens_frames_and_options_are_those_of_the_kitchen_only_dataset():
+    """The scene families left the kitchens' frames as they were: the digest of these plans and
+    the manifest's options were recorded before the houses were added."""
+    digest = hashlib.sha256()
+    for seed in (0, 7):
+        for split, room in (("train", TRAIN_ROOM), ("val", TRAIN_ROOM), ("test", TEST_ROOM), ("train", "FloorPlan30")):
+            for k in range(100):
+                digest.update(repr(plan_frame(seed, split, room, k)).encode())
+    assert digest.hexdigest() == "d82aa8c5f5df0d4e8d5cb4f07b9f291cd39ac2d38d82a9c64b9644a5527f3099"
+    spec = DatasetSpec.with_defaults({**SIMULATOR, "_target_": "hiprl.sim.kitchen.KitchenSimulator"}, 0,
+                                     frames_per_room=None, val_frames_per_room=None, test_frames_per_room=None,
+                                     shard_size=256, rooms=None, looks_per_room=None, train_rooms=None)
+    assert spec.command("OUT") == (
+        "python -m hiprl mode=dataset mode.out=OUT seed=0 simulator.width=32 simulator.height=32 "
+        "mode.frames_per_room=1200 mode.val_frames_per_room=40 mode.test_frames_per_room=200 mode.shard_size=256 "
+        "mode.rooms=null mode.looks_per_room=16")
+    assert {split: spec.frames(split) for split in ("train", "val", "test")} == {"train": 30_000, "val": 1_000,
+                                                                                 "test": 1_000}
+
+
 def test_the_reader_gives_tensors_of_the_shards(tiny):
     frames = FrameDataset(tiny, "train", image_size=(SIZE, SIZE))
     assert len(frames) == 6
@@ -291,6 +312,7 @@ def test_a_folder_of_another_image_size_fails_naming_the_size(tiny):
     ({"rooms": ("FloorPlan6", "Kitchen")}, "'Kitchen'"),
     ({"rooms": ("FloorPlan6",)}, "no test room"),
     ({"looks_per_room": 0}, "mode.looks_per_room=0"),
+    ({"train_rooms": 26}, "mode.train_rooms=26: must be in 1..25"),
 ])
 def test_bad_options_fail_in_one_line(tmp_path, change, named):
     with pytest.raises(ConfigError) as raised:

@@ -24,10 +24,11 @@ CABINET, MUG = IQUAD_CLASSES.index("Cabinet"), IQUAD_CLASSES.index("Mug")
 TINY = PerceptionNetworkConfig(stem_width=8, stage_widths=(8, 16, 16), stage_blocks=(1, 1, 1), decoder_widths=(16, 8))
 
 
-def perfect_outputs(classes: torch.Tensor, instances: torch.Tensor) -> dict[str, torch.Tensor]:
-    """What a network that got one frame exactly right would output."""
+def perfect_outputs(classes: torch.Tensor, instances: torch.Tensor,
+                    labels: int = len(IQUAD_CLASSES)) -> dict[str, torch.Tensor]:
+    """What a network of `labels` classes that got one frame exactly right would output."""
     centre, offsets, _ = instance_targets(classes, instances, sigma=2.0)
-    logits = torch.nn.functional.one_hot(classes, len(IQUAD_CLASSES)).permute(2, 0, 1).float() * 10.0
+    logits = torch.nn.functional.one_hot(classes, labels).permute(2, 0, 1).float() * 10.0
     return {"class_logits": logits[None], "centre": centre[None], "offsets": offsets[None],
             "log_depth": torch.zeros(1, 1, *classes.shape)}
 

@@ -138,7 +138,7 @@ def test_resuming_with_other_settings_or_frames_fails_in_one_line(tmp_path):
     ({"augmentation": {"hue": 0.7}}, "augmentation.hue=0.7: must be in 0..0.5 turns"),
     ({"network": {"stage_widths": [8, 0]}}, r"network.stage_widths=\[8, 0\]: expected positive integers"),
     ({"network": {"decoder_widths": [8]}}, "network.decoder_widths needs 3 entries"),
-    ({"network": {"classes": 5}}, "network.classes=5: the datasets label 21 IQUAD classes"),
+    ({"network": {"classes": 1}}, "network.classes=1: needs background and at least one class"),
 ])
 def test_bad_settings_fail_in_one_line(overrides, message):
     with pytest.raises(ConfigError, match=message) as error:
