@@ -275,6 +275,7 @@ def evaluate(cfg: DictConfig) -> dict[str, Any]:
     choices = HydraConfig.get().runtime.choices
     logger = build(cfg.logger)
     logger.start(out_dir, name=out_dir.name, config=OmegaConf.to_container(cfg, resolve=True))
+    build(cfg.perception)  # missing or mismatched weights fail in one line before episodes are drawn
     task = build(cfg.task)
     episodes = list(task.episodes(cfg.split, count=cfg.eval.episodes, seed=cfg.seed))
     reference_from = cfg.eval.reference_from
