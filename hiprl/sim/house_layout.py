@@ -735,8 +735,10 @@ def path_length(layout: HouseLayout, pose: AgentPose, object_id: str) -> int:
 
 
 def viewing_poses(layout: HouseLayout, object_id: str) -> tuple[AgentPose, ...]:
-    """Every reachable pose that sees the object."""
-    return _poses_at(layout, _distance_table(layout, object_id) == 0)
+    """Every reachable pose that sees the object (the poses at distance 0 in its distance table,
+    found without the search that fills the rest of the table)."""
+    obj = layout.object(object_id)
+    return _poses_at(layout, _seeing(layout.floor, layout.room(obj.room), obj))
 
 
 def start_pose_near(layout: HouseLayout, object_id: str, seed: int, actions: int = EQA_START_ACTIONS) -> AgentPose:
