@@ -27,6 +27,7 @@ import sys
 import time
 from collections import OrderedDict
 from collections.abc import Iterator
+from contextlib import contextmanager
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import fields, replace
 from pathlib import Path
@@ -57,10 +58,6 @@ class EpisodeWorker:
     """
 
     def __init__(self, cfg: DictConfig, reference_rows: dict[tuple[str, int, str], dict] | None = None):
-        # One torch thread a worker: the workers are the parallelism (workers with a thread per
-        # core each made the learned detector's network 10 times slower), and a fixed count keeps
-        # its predictions, which change in the last bit with the thread count, the same on any machine.
-        torch.set_num_threads(1)
         self.cfg = cfg
         self.task = build(cfg.task)
         self.agent = build_agent(cfg.controller, cfg)
@@ -116,8 +113,23 @@ class EpisodeWorker:
 _worker: EpisodeWorker | None = None
 
 
+@contextmanager
+def one_torch_thread() -> Iterator[None]:
+    """Run episodes with torch on one thread, restoring the count after. The workers are the
+    parallelism (two workers with a thread per core each made the learned detector's network 10
+    times slower on 2 cores), and a fixed count keeps its predictions, which change in the last
+    bit with the thread count, the same on any machine."""
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(threads)
+
+
 def _init_worker(cfg_yaml: str, reference_rows: dict | None) -> None:
     global _worker
+    torch.set_num_threads(1)  # as one_torch_thread, for the whole of a worker process
     _worker = EpisodeWorker(OmegaConf.create(cfg_yaml), reference_rows)
 
 
@@ -135,6 +147,7 @@ class _EpisodeActor:
 
     def run(self, position: int, episode: Any) -> tuple[int, dict[str, Any]]:
         if self.worker is None:
+            torch.set_num_threads(1)  # as one_torch_thread, for the whole of the actor's process
             self.worker = EpisodeWorker(OmegaConf.create(self.args[0]), self.args[1])
         return position, self.worker.run(episode)
 
@@ -147,9 +160,10 @@ def iter_results(cfg: DictConfig, episodes: list[Any],
         yield from _ray_results(cfg, episodes, reference_rows)
         return
     if cfg.eval.workers == 1:
-        worker = EpisodeWorker(cfg, reference_rows)
-        for index, episode in enumerate(episodes):
-            yield index, worker.run(episode)
+        with one_torch_thread():
+            worker = EpisodeWorker(cfg, reference_rows)
+            for index, episode in enumerate(episodes):
+                yield index, worker.run(episode)
         return
     cfg_yaml = OmegaConf.to_yaml(cfg, resolve=True)
     context = multiprocessing.get_context("spawn")  # no forked MuJoCo/EGL state

@@ -108,27 +108,33 @@ def test_an_interrupted_run_resumes_with_the_results_it_kept(tmp_path: Path) -> 
     assert metrics["resumed_episodes"] == 0 and strip(again[1]) == strip(full[1])
 
 
-def test_an_episode_worker_runs_torch_on_one_thread() -> None:
-    """Evaluation workers are the parallelism: a worker with a torch thread per core made the
+
+def test_episodes_run_with_torch_on_one_thread(monkeypatch) -> None:
+    """Evaluation workers are the parallelism: workers with a torch thread per core each made the
     learned detector 10 times slower on a busy machine, and its predictions change in the last
-    bit with the thread count, so a worker pins torch to one thread whatever the machine has."""
+    bit with the thread count. Episodes run on one thread, in a worker process and in the
+    evaluating process, which gets its own count back afterwards."""
     import torch
-    from hydra import compose, initialize_config_dir
-    from hydra.core.global_hydra import GlobalHydra
 
-    from hiprl.config import register_configs
-    from hiprl.resources import CONF_DIR
-    from hiprl.runner.evaluate import EpisodeWorker
+    from hiprl.runner import evaluate as evaluation
 
-    register_configs()
-    GlobalHydra.instance().clear()
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="config", overrides=["task=iqa", "controller=planner_only"])
-    GlobalHydra.instance().clear()
+    class CountingWorker:
+        def __init__(self, cfg, reference_rows=None):
+            pass
+
+        def run(self, episode):
+            return {"episode": episode, "threads": torch.get_num_threads()}
+
+    monkeypatch.setattr(evaluation, "EpisodeWorker", CountingWorker)
+    cfg = OmegaConf.create({"eval": {"backend": "local", "workers": 1}})
     threads = torch.get_num_threads()
     try:
         torch.set_num_threads(2)
-        EpisodeWorker(cfg)
-        assert torch.get_num_threads() == 1
+        results = [result for _, result in evaluation.iter_results(cfg, ["a", "b"])]
+        assert [result["threads"] for result in results] == [1, 1]
+        assert torch.get_num_threads() == 2
+        evaluation._init_worker(OmegaConf.to_yaml(cfg), None)  # what a worker process starts with
+        assert evaluation._run_in_worker("c")["threads"] == 1
     finally:
         torch.set_num_threads(threads)
+        evaluation._worker = None
