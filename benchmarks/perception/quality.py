@@ -10,7 +10,9 @@ scale fitted; inference as the detector runs it (one frame, one thread, the fold
     python benchmarks/perception/quality.py --dataset outputs/perception_data \
         --out benchmarks/perception/quality.json
 
-The weights are the shipped ones unless --checkpoint names others. The detector's
+The classes are the dataset's (its manifest says which vocabulary: IQUAD's kitchens, or EQA's
+houses from `python -m hiprl mode=dataset simulator=house`), and the weights the ones shipped
+for them unless --checkpoint names others. The detector's
 thresholds (min_score and the rest) are not applied to the masks scored here: AP ranks
 every instance by its score, as COCO's evaluation does.
 """
@@ -23,6 +25,7 @@ import io
 import json
 import statistics
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -31,17 +34,36 @@ from pycocotools import mask as coco_mask
 from pycocotools.coco import COCO
 from pycocotools.cocoeval import COCOeval
 
-from hiprl.ontology import IQUAD, IQUAD_CLASSES, SMALL_OBJECT_CLASSES
-from hiprl.perception.dataset import FrameDataset
+from hiprl.ontology import DOORWAY, EQA, IQUAD, Vocabulary
+from hiprl.perception.dataset import FrameDataset, open_dataset
+from hiprl.perception.labels import label_classes, vocabulary_of_labels
 from hiprl.perception.learned import LearnedDetector, shipped_weights
 from hiprl.sim.render import intrinsics
 
-SPLITS = {"test": "unseen rooms (FloorPlan1-5)", "val": "seen rooms (FloorPlan6-30, held-out frames)"}
-#: the receptacles whose misses cost the paper's learned agent most (IQUAD counts drawers as cabinets)
-MISSED_MOST = ("Cabinet", "Fridge", "Microwave")
-CATEGORIES = [{"id": index, "name": name} for index, name in enumerate(IQUAD_CLASSES) if index > 0]
-SMALL_IDS = [c["id"] for c in CATEGORIES if c["name"] in SMALL_OBJECT_CLASSES]
-RECEPTACLE_IDS = [c["id"] for c in CATEGORIES if c["name"] not in SMALL_OBJECT_CLASSES]
+
+@dataclass(frozen=True)
+class Scoring:
+    """What the report shows of one vocabulary: its splits' names, the class groups scored
+    together, and the classes whose recall is shown on its own."""
+
+    splits: dict[str, str]
+    groups: dict[str, tuple[str, set[str]]]  # key -> (label, classes)
+    recalled: tuple[str, ...]
+
+
+SCORING = {
+    IQUAD.name: Scoring(
+        {"test": "unseen rooms (FloorPlan1-5)", "val": "seen rooms (FloorPlan6-30, held-out frames)"},
+        {"small_objects": ("small objects", set(IQUAD.object_classes)),
+         "receptacles": ("receptacles", set(IQUAD.receptacle_classes))},
+        # the receptacles whose misses cost the paper's learned agent most (IQUAD counts drawers as cabinets)
+        ("Cabinet", "Fridge", "Microwave")),
+    EQA.name: Scoring(
+        {"test": "unseen houses (house-unseen-0..67)", "val": "seen houses (training houses, held-out frames)"},
+        {"furniture": ("furniture", set(EQA.classes) - {DOORWAY}), "doorways": ("doorways", {DOORWAY})},
+        # what the EQA Planner's goal looks through, and the large classes questions ask most about
+        (DOORWAY, "sofa", "bed", "table")),
+}
 
 
 def _rle(mask: np.ndarray) -> dict:
@@ -53,6 +75,10 @@ def _rle(mask: np.ndarray) -> dict:
 def _rgb_of(frame: dict) -> np.ndarray:
     """A dataset frame's image as the simulator renders it: (H, W, 3) uint8."""
     return (frame["rgb"].permute(1, 2, 0).numpy() * 255).round().astype(np.uint8)
+
+
+def categories(vocabulary: Vocabulary) -> list[dict]:
+    return [{"id": index, "name": name} for index, name in enumerate(label_classes(vocabulary)) if index > 0]
 
 
 def predict_split(detector: LearnedDetector, frames: FrameDataset, limit: int | None):
@@ -86,12 +112,13 @@ def predict_split(detector: LearnedDetector, frames: FrameDataset, limit: int | 
         depth_sums["squared"] += float(((predicted - true) ** 2).sum())
         depth_sums["delta1"] += int((np.maximum(predicted / true, true / predicted) < 1.25).sum())
         depth_sums["pixels"] += int(valid.sum())
-    return {"images": images, "annotations": annotations, "categories": CATEGORIES}, results, depth_sums
+    return {"images": images, "annotations": annotations, "categories": categories(detector.vocabulary)}, \
+        results, depth_sums
 
 
-def coco_scores(truth: dict, results: list[dict]) -> dict:
-    """AP@0.5 and AP@[.5:.95] overall, for small objects and receptacles, and per class; recall
-    at IoU 0.5 per class (up to 100 detections a frame, every score)."""
+def coco_scores(truth: dict, results: list[dict], vocabulary: Vocabulary) -> dict:
+    """AP@0.5 and AP@[.5:.95] overall, for each of the vocabulary's class groups, and per class;
+    recall at IoU 0.5 per class (up to 100 detections a frame, every score)."""
     with contextlib.redirect_stdout(io.StringIO()):
         ground = COCO()
         ground.dataset = truth
@@ -112,13 +139,15 @@ def coco_scores(truth: dict, results: list[dict]) -> dict:
         recall = evaluation.eval["recall"][:, :, 0, -1]  # [iou, class]
         return precision, recall
 
-    for name, ids in (("all", present), ("small_objects", [i for i in present if i in SMALL_IDS]),
-                      ("receptacles", [i for i in present if i in RECEPTACLE_IDS])):
+    names = label_classes(vocabulary)
+    groups = {key: [i for i in present if names[i] in classes]
+              for key, (_, classes) in SCORING[vocabulary.name].groups.items()}
+    for name, ids in (("all", present), *groups.items()):
         precision, _ = run(ids)
         scores[name] = {"ap50": _mean(precision[0]), "ap": _mean(precision)}
     precision, recall = run(present)
     scores["per_class"] = {
-        IQUAD_CLASSES[class_id]: {"ap50": _mean(precision[0, :, k]), "ap": _mean(precision[:, :, k]),
+        names[class_id]: {"ap50": _mean(precision[0, :, k]), "ap": _mean(precision[:, :, k]),
                                   "recall50": float(recall[0, k]) if recall[0, k] >= 0 else None,
                                   "instances": sum(a["category_id"] == class_id for a in truth["annotations"])}
         for k, class_id in enumerate(present)}
@@ -161,15 +190,18 @@ def _cell(value: float | None, digits: int = 3) -> str:
 def markdown(report: dict) -> str:
     """The report's tables: overall per split, then per class."""
     test, val = report["splits"]["test"], report["splits"]["val"]
+    vocabulary = next(v for v in (IQUAD, EQA) if v.name == report.get("vocabulary", IQUAD.name))
+    scoring = SCORING[vocabulary.name]
+    scenes = "rooms" if vocabulary is IQUAD else "houses"
     lines = [f"Weights `{report['checkpoint']}`, {'x'.join(map(str, report['image_size']))} images; "
              f"unseen: {test['frames']} frames, {test['instances']} instances; seen: {val['frames']} frames, "
              f"{val['instances']} instances.", "",
-             "| | unseen rooms | seen rooms |", "|---|---|---|"]
-    for group, label in (("all", "every class"), ("small_objects", "small objects"), ("receptacles", "receptacles")):
+             f"| | unseen {scenes} | seen {scenes} |", "|---|---|---|"]
+    for group, label in (("all", "every class"), *((key, label) for key, (label, _) in scoring.groups.items())):
         for key, name in (("ap50", "AP@0.5"), ("ap", "AP@[.5:.95]")):
             lines.append(f"| mask {name}, {label} | {_cell(test['masks'][group][key])} | "
                          f"{_cell(val['masks'][group][key])} |")
-    for name in MISSED_MOST:
+    for name in scoring.recalled:
         lines.append(f"| recall at IoU 0.5, {name} | {_cell(test['masks']['per_class'].get(name, {}).get('recall50'))} | "
                      f"{_cell(val['masks']['per_class'].get(name, {}).get('recall50'))} |")
     for key, name in (("abs_rel", "depth abs-rel"), ("rmse", "depth RMSE (m)"), ("delta1", "depth delta<1.25")):
@@ -179,7 +211,7 @@ def markdown(report: dict) -> str:
               f"{timing['median_ms']:.1f} ms, p95 {timing['p95_ms']:.1f} ms a frame over {timing['frames']} frames.",
               "", "| class | unseen AP@0.5 | unseen recall@0.5 | unseen instances | seen AP@0.5 | seen recall@0.5 |",
               "|---|---|---|---|---|---|"]
-    for name in IQUAD_CLASSES[1:]:
+    for name in label_classes(vocabulary)[1:]:
         unseen, seen = test["masks"]["per_class"].get(name, {}), val["masks"]["per_class"].get(name, {})
         lines.append(f"| {name} | {_cell(unseen.get('ap50'))} | {_cell(unseen.get('recall50'))} | "
                      f"{unseen.get('instances', 0)} | {_cell(seen.get('ap50'))} | {_cell(seen.get('recall50'))} |")
@@ -189,22 +221,28 @@ def markdown(report: dict) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--dataset", default="outputs/perception_data")
-    parser.add_argument("--checkpoint", default=str(shipped_weights(IQUAD)))
+    parser.add_argument("--checkpoint", default=None, help="weights (default: those shipped for the dataset's classes)")
     parser.add_argument("--frames", type=int, default=None, help="only the first N frames of each split")
     parser.add_argument("--timing-frames", type=int, default=300)
     parser.add_argument("--out", default=None, help="write the figures here as JSON")
     parser.add_argument("--markdown", default=None, help="write the tables here")
     args = parser.parse_args()
     torch.set_num_threads(2)
-    detector = LearnedDetector(checkpoint=args.checkpoint)
-    report: dict = {"checkpoint": Path(args.checkpoint).name, "image_size": list(detector.image_size), "splits": {}}
-    for split, rooms in SPLITS.items():
+    vocabulary = vocabulary_of_labels(open_dataset(args.dataset).classes)
+    if vocabulary is None:
+        raise SystemExit(f"{args.dataset} is labelled in no vocabulary hiprl knows")
+    checkpoint = args.checkpoint or str(shipped_weights(vocabulary))
+    detector = LearnedDetector(checkpoint=checkpoint, vocabulary=vocabulary)
+    report: dict = {"checkpoint": Path(checkpoint).name, "image_size": list(detector.image_size), "splits": {}}
+    if vocabulary is not IQUAD:  # the kitchens' report keeps its fields as they were
+        report["vocabulary"] = vocabulary.name
+    for split, rooms in SCORING[vocabulary.name].splits.items():
         frames = FrameDataset(args.dataset, split, detector.image_size)
         truth, results, depth = predict_split(detector, frames, args.frames)
         pixels = max(depth["pixels"], 1)
         report["splits"][split] = {
             "rooms": rooms, "frames": len(truth["images"]), "instances": len(truth["annotations"]),
-            "masks": coco_scores(truth, results),
+            "masks": coco_scores(truth, results, vocabulary),
             "depth": {"abs_rel": depth["abs_rel"] / pixels, "rmse": (depth["squared"] / pixels) ** 0.5,
                       "delta1": depth["delta1"] / pixels}}
         print(f"{split}: {json.dumps(report['splits'][split]['masks']['all'])} depth "

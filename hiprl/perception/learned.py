@@ -133,6 +133,7 @@ class LearnedDetector:
                               "(conf/perception/learned.yaml reads the simulator's)")
         self.checkpoint = Path(checkpoint) if checkpoint is not None else shipped_weights(vocabulary)
         network, contents = load_perception_weights(self.checkpoint, image_size, vocabulary)
+        self.vocabulary = vocabulary
         self.classes: tuple[str, ...] = label_classes(vocabulary)
         self.network = fused_for_inference(network)
         self.image_size: tuple[int, int] = tuple(contents["image_size"])
