@@ -231,18 +231,20 @@ def resumed_results(partial: Path, fingerprint: str, episodes: list[Any]) -> dic
     return results
 
 
-def run_episodes(cfg: DictConfig, episodes: list[Any], partial: Path,
-                 reference_rows: dict | None = None) -> tuple[list[dict[str, Any]], int]:
+def run_episodes(cfg: DictConfig, episodes: list[Any], partial: Path, reference_rows: dict | None = None,
+                 identity: dict[str, Any] | None = None) -> tuple[list[dict[str, Any]], int]:
     """Results of every episode, in episode order, with a progress bar, and how many of them
     an earlier, interrupted run of the same config had left in `partial`. Each new result is
-    appended to `partial` as it arrives, so a long run shows (and keeps) its progress."""
+    appended to `partial` as it arrives, so a long run shows (and keeps) its progress; its
+    first line names the config's fingerprint and, as `run`, `identity` (what the run is: task,
+    controller, ..., so that a report can place a committed partial run without its .hydra/)."""
     fingerprint = run_fingerprint(cfg)
     results = resumed_results(partial, fingerprint, episodes)
     resumed = len(results)
     todo = [i for i in range(len(episodes)) if i not in results]
     progress = None
     with open(partial, "w") as stream:
-        stream.write(json.dumps({"config_sha256": fingerprint}) + "\n")
+        stream.write(json.dumps({"config_sha256": fingerprint, **({"run": identity} if identity else {})}) + "\n")
         stream.writelines(json.dumps({"index": i, **results[i]}) + "\n" for i in sorted(results))
         stream.flush()
         for position, result in iter_results(cfg, [episodes[i] for i in todo], reference_rows):
@@ -296,7 +298,17 @@ def evaluate(cfg: DictConfig) -> dict[str, Any]:
     reference_rows = load_reference_rows(reference_from, task, episodes) if reference_from is not None else None
     started = time.perf_counter()
     partial = out_dir / "episodes.partial.jsonl"
-    results, resumed = run_episodes(cfg, episodes, partial, reference_rows)
+    identity = {
+        "task": choices.get("task"),
+        "controller": choices.get("controller"),
+        "perception": choices.get("perception"),
+        "navigation": choices.get("navigation"),
+        "planner": choices.get("planner"),
+        "split": str(cfg.split.value if hasattr(cfg.split, "value") else cfg.split),
+        "seed": cfg.seed,
+    }
+    planned = {"episodes": len(episodes), "appearance": OmegaConf.select(cfg, "simulator.appearance")}
+    results, resumed = run_episodes(cfg, episodes, partial, reference_rows, {**identity, **planned})
     seconds = time.perf_counter() - started  # this run's: episodes resumed from an earlier one cost none
     record_keys = {f.name for f in fields(EpisodeRecord)}
     records = [EpisodeRecord(text=result[task.text_field], **{k: v for k, v in result.items() if k in record_keys})
@@ -306,13 +318,7 @@ def evaluate(cfg: DictConfig) -> dict[str, Any]:
         stream.writelines(json.dumps(result) + "\n" for result in results)
     partial.unlink()
     metrics = {
-        "task": choices.get("task"),
-        "controller": choices.get("controller"),
-        "perception": choices.get("perception"),
-        "navigation": choices.get("navigation"),
-        "planner": choices.get("planner"),
-        "split": str(cfg.split.value if hasattr(cfg.split, "value") else cfg.split),
-        "seed": cfg.seed,
+        **identity,
         **summarize(records, task=task.name, baseline_accuracy=baseline_accuracy),
         "seconds": round(seconds, 2),
         "episodes_per_second": (len(results) - resumed) / seconds if seconds > 0 else 0.0,

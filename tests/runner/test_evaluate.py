@@ -108,7 +108,6 @@ def test_an_interrupted_run_resumes_with_the_results_it_kept(tmp_path: Path) -> 
     assert metrics["resumed_episodes"] == 0 and strip(again[1]) == strip(full[1])
 
 
-
 def test_episodes_run_with_torch_on_one_thread(monkeypatch) -> None:
     """Evaluation workers are the parallelism: workers with a torch thread per core each made the
     learned detector 10 times slower on a busy machine, and its predictions change in the last

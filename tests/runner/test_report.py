@@ -188,6 +188,32 @@ def test_a_partial_run_says_how_far_it_got(tmp_path: Path) -> None:
     assert table_row(text, "HIP-RL")[1].startswith("partial: 2 of 200")
 
 
+def test_a_stopped_evaluation_is_reported_as_partial_without_its_hydra_folder(tmp_path: Path, monkeypatch) -> None:
+    """results/ keeps episodes.partial.jsonl but not .hydra/: the partial file's first line says
+    what run it is, so a fresh clone's report still places it."""
+    from types import SimpleNamespace
+
+    from omegaconf import OmegaConf
+
+    from hiprl.runner import evaluate as evaluation
+
+    def one_then_stop(cfg, episodes, reference_rows):
+        yield 0, {"scene": episodes[0].scene, "seed": episodes[0].seed}
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(evaluation, "iter_results", one_then_stop)
+    run = tmp_path / "runs" / "hiprl"
+    run.mkdir(parents=True)
+    episodes = [SimpleNamespace(scene="FloorPlan1", seed=seed) for seed in range(3)]
+    identity = {"task": "iqa", "controller": "hiprl", "perception": "learned", "navigation": "mapped",
+                "split": "unseen", "episodes": 3}
+    cfg = OmegaConf.create({"eval": {"workers": 1, "progress": False}, "seed": 0})
+    with pytest.raises(KeyboardInterrupt):
+        evaluation.run_episodes(cfg, episodes, run / "episodes.partial.jsonl", identity=identity)
+    text = write_report([tmp_path / "runs"], tmp_path / "out", resamples=10).read_text()
+    assert table_row(text, "HIP-RL")[1].startswith("partial: 1 of 3")
+
+
 def test_learning_speed_figure_from_training_curves(tmp_path: Path) -> None:
     root = sweep(tmp_path)
     curves = tmp_path / "curves"

@@ -174,6 +174,16 @@ def hydra_config(run_dir: Path) -> dict[str, Any]:
     return found
 
 
+def _partial_identity(partial: Path) -> dict[str, Any]:
+    """What an interrupted evaluation's first line says it is (hiprl.runner.evaluate.run_episodes);
+    {} for a file written before it said so."""
+    with contextlib.suppress(OSError, ValueError), partial.open() as stream:
+        header = json.loads(stream.readline())
+        if isinstance(header, dict) and isinstance(header.get("run"), dict):
+            return header["run"]
+    return {}
+
+
 def load_run(run_dir: Path) -> Run | None:
     """The run in `run_dir`, or None when it holds none."""
     config = hydra_config(run_dir)
@@ -196,6 +206,8 @@ def load_run(run_dir: Path) -> Run | None:
         return Run(run_dir, "complete", metrics["task"], metrics.get("controller"), metrics.get("perception"),
                    metrics.get("navigation"), metrics.get("split"), metrics.get("episodes"), metrics=metrics,
                    rows=rows, appearance=config.get("appearance"))
+    if partial.is_file() and not config.get("task"):  # a committed partial run: no .hydra/ beside it
+        config = _partial_identity(partial)
     if partial.is_file() and config.get("task"):
         return Run(run_dir, "partial", config.get("task"), config.get("controller"), config.get("perception"),
                    config.get("navigation"), config.get("split"), config.get("episodes"),
