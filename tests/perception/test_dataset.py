@@ -147,23 +147,28 @@ def test_same_options_give_identical_shards(tiny, tmp_path):
         assert (tiny / entry["file"]).read_bytes() == (again / entry["file"]).read_bytes()
 
 
-def test_a_killed_run_keeps_its_shards_and_renders_only_the_rest(tiny, tmp_path, monkeypatch):
-    root, calls = tmp_path / "killed", []
-    render = dataset.render_frame
+def build_killed_after(root, spec, monkeypatch, frames: int = 5) -> None:
+    """Build `spec` into `root` as a run killed after rendering `frames` frames would leave it."""
+    render, calls = dataset.render_frame, []
 
-    def killed_after_five(simulator, plan):
-        if len(calls) == 5:
+    def killed(simulator, plan):
+        if len(calls) == frames:
             raise KeyboardInterrupt
         calls.append(plan)
         return render(simulator, plan)
 
-    monkeypatch.setattr(dataset, "render_frame", killed_after_five)
+    monkeypatch.setattr(dataset, "render_frame", killed)
     with pytest.raises(KeyboardInterrupt):
-        build_dataset(root, tiny_spec())
+        build_dataset(root, spec)
+    monkeypatch.setattr(dataset, "render_frame", render)
+
+
+def test_a_killed_run_keeps_its_shards_and_renders_only_the_rest(tiny, tmp_path, monkeypatch):
+    root = tmp_path / "killed"
+    build_killed_after(root, tiny_spec(), monkeypatch)
     assert not manifest_of(root)["complete"]
     with pytest.raises(ConfigError, match="incomplete"):
         open_dataset(root)
-    monkeypatch.setattr(dataset, "render_frame", render)
     summary = build_dataset(root, tiny_spec())
     assert summary["kept"] == 4 and summary["rendered"] == 8  # the first shard survived the kill
     assert manifest_of(root)["shards"] == manifest_of(tiny)["shards"]

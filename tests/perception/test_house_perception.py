@@ -19,6 +19,7 @@ import pytest
 import torch
 from hydra import compose, initialize_config_dir
 from hydra.core.global_hydra import GlobalHydra
+from test_dataset import build_killed_after
 from test_networks import perfect_outputs
 from test_perception_training import TINY_NETWORK
 
@@ -129,19 +130,8 @@ def test_train_and_val_take_training_houses_and_test_the_unseen_ones(tiny):
 
 
 def test_a_killed_house_run_keeps_its_shards_and_renders_only_the_rest(tiny, tmp_path, monkeypatch):
-    root, calls = tmp_path / "killed", []
-    render = dataset.render_frame
-
-    def killed_after_five(simulator, plan):
-        if len(calls) == 5:
-            raise KeyboardInterrupt
-        calls.append(plan)
-        return render(simulator, plan)
-
-    monkeypatch.setattr(dataset, "render_frame", killed_after_five)
-    with pytest.raises(KeyboardInterrupt):
-        build_dataset(root, tiny_spec())
-    monkeypatch.setattr(dataset, "render_frame", render)
+    root = tmp_path / "killed"
+    build_killed_after(root, tiny_spec(), monkeypatch)
     summary = build_dataset(root, tiny_spec())
     assert summary["kept"] == 4 and summary["rendered"] == 11
     assert manifest_of(root)["shards"] == manifest_of(tiny)["shards"]  # the same bytes as an uninterrupted run
