@@ -19,3 +19,4 @@ min_score: 0.2                # centre confidence times class probability
 centre_threshold: 0.1         # heatmap peaks below this start no instance
 centre_kernel: 3              # pixels: the peak-finding window (odd)
 max_centres: 32               # instances per frame at most
+depth_relative_error: 0.1     # the depth's typical relative error, which the Navigator's map allows for

@@ -9,3 +9,4 @@ depth_estimator:
   vocabulary:
     _target_: hiprl.perception.labels.simulator_vocabulary
     simulator: ${simulator._target_}
+  depth_relative_error: 0.1   # as in learned.yaml

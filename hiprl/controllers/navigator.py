@@ -30,7 +30,7 @@ from hiprl.controllers.search import AHEAD, UNREACHABLE, State, astar, heading_o
 from hiprl.knowledge import FREE, OCCUPIED, UNKNOWN, KnowledgeView, SpaceWriter
 from hiprl.perception.detector import DepthEstimator, SensorDepth
 from hiprl.perception.geometry import Intrinsics, backproject
-from hiprl.sim.types import HORIZONS, AgentPose, Observation
+from hiprl.sim.types import CAMERA_HEIGHT, HORIZONS, AgentPose, Observation
 
 NAVIGATION_MODES = ("gt", "mapped")
 SURFACE_NUDGE = 0.03  # metres
@@ -139,12 +139,17 @@ class Navigator:
         self.writer.mark_seen(seen)
         if not self.config.mapped:
             return
-        obstacle = (height > self.config.obstacle_min_height) & (height < self.config.obstacle_max_height)
+        # A depth error e moves a point along its ray, and so its height by about e times its
+        # drop below the camera: a floor point seen 10% short sits 0.15 m up. Widen both height
+        # tests by that much, so that an estimated depth's error maps neither floor as obstacle
+        # nor, as often, obstacle as floor (points in between mark nothing).
+        slack = self.depth.depth_relative_error * np.abs(CAMERA_HEIGHT - height)
+        obstacle = (height - slack > self.config.obstacle_min_height) & (height < self.config.obstacle_max_height)
         counts = np.zeros(self.frame.shape, dtype=np.int32)
         np.add.at(counts, (a[obstacle], b[obstacle]), 1)
         occupied = counts >= self.config.min_obstacle_points
         floor = np.zeros(self.frame.shape, dtype=bool)
-        floor_points = height < self.config.floor_max_height
+        floor_points = height < self.config.floor_max_height + slack
         floor[a[floor_points], b[floor_points]] = True
         for visited in self.view.space.visited:
             if self.frame.contains(visited.cell):

@@ -65,6 +65,9 @@ class DepthEstimator(Protocol):
 
     #: the observation modalities `depth` needs
     depth_modalities: tuple[str, ...]
+    #: the typical relative error of `depth` (0 for a depth camera): the Navigator widens its
+    #: floor and obstacle height tests by it, so that the error does not put walls on the floor
+    depth_relative_error: float
 
     def depth(self, observation: Observation, intrinsics: Intrinsics) -> np.ndarray | None:
         """(H, W) float32 z-depth in metres of the observation's view; None when it has none."""
@@ -76,6 +79,7 @@ class SensorDepth:
     """The simulator's depth image, as a depth camera gives it (`perception=gt`)."""
 
     depth_modalities: tuple[str, ...] = ("depth",)
+    depth_relative_error: float = 0.0
 
     def depth(self, observation: Observation, intrinsics: Intrinsics) -> np.ndarray | None:
         return observation.depth

@@ -33,7 +33,7 @@ import torch
 from hiprl.artifacts import CheckpointError, read_checkpoint
 from hiprl.errors import ConfigError
 from hiprl.ontology import EQA, IQUAD, Vocabulary
-from hiprl.perception.colour import colour_feature
+from hiprl.perception.colour import colour_feature, colour_pixels
 from hiprl.perception.detector import DepthEstimator, Detection, box_of_pixels
 from hiprl.perception.geometry import Intrinsics
 from hiprl.perception.labels import describe_labels, label_classes, vocabulary_of_labels
@@ -112,6 +112,8 @@ class LearnedDetector:
     (`extract_instances`). With a `depth_estimator` (the depth camera's,
     `perception=learned_masks`) masks are lifted with its depth instead of the
     network's, and the Navigator maps with it too: learned masks, GT depth.
+    `depth_relative_error`: the typical relative error of the network's depth, which the
+    Navigator's height tests allow for when it maps free space from it.
     """
 
     depth_modalities: tuple[str, ...] = ("rgb",)
@@ -119,7 +121,7 @@ class LearnedDetector:
     def __init__(self, checkpoint: str | None = None, image_size: Sequence[int] | None = None,
                  vocabulary: Vocabulary = IQUAD, min_pixels: int = 4, min_score: float = 0.2,
                  centre_threshold: float = 0.1, centre_kernel: int = 3, max_centres: int = 32,
-                 depth_estimator: DepthEstimator | None = None):
+                 depth_estimator: DepthEstimator | None = None, depth_relative_error: float = 0.1):
         if min_pixels < 1:
             raise ValueError(f"min_pixels must be at least 1, got {min_pixels}")
         if not 0.0 <= min_score <= 1.0:
@@ -128,6 +130,8 @@ class LearnedDetector:
             raise ValueError(f"centre_kernel must be an odd number of pixels, got {centre_kernel}")
         if max_centres < 1:
             raise ValueError(f"max_centres must be at least 1, got {max_centres}")
+        if not 0.0 <= depth_relative_error < 1.0:
+            raise ValueError(f"depth_relative_error must be in [0, 1), got {depth_relative_error}")
         if not isinstance(vocabulary, Vocabulary):
             raise ConfigError(f"perception.vocabulary={vocabulary!r}: expected a hiprl.ontology.Vocabulary "
                               "(conf/perception/learned.yaml reads the simulator's)")
@@ -140,6 +144,7 @@ class LearnedDetector:
         self.min_pixels, self.min_score = min_pixels, min_score
         self.centre_threshold, self.centre_kernel, self.max_centres = centre_threshold, centre_kernel, max_centres
         self.depth_estimator = depth_estimator
+        self.depth_relative_error = depth_relative_error
         extra = () if depth_estimator is None else tuple(depth_estimator.depth_modalities)
         self.modalities: tuple[str, ...] = tuple(dict.fromkeys(("rgb", *extra)))
         # The last observation seen and its prediction: the Observer asks for detections and
@@ -178,7 +183,6 @@ class LearnedDetector:
             depth = self.depth_estimator.depth(observation, intrinsics)
             if depth is None:
                 raise ValueError("the learned detector's depth_estimator gave no depth for this observation")
-        rgb = observation.rgb.reshape(-1, 3)
         detections = []
         for instance in instances:
             if instance.score < self.min_score:
@@ -188,7 +192,8 @@ class LearnedDetector:
             if lifted is not None:
                 box, pixels, point = lifted
                 detections.append(Detection(self.classes[instance.object_class], box, instance.score, pixels,
-                                            point=point, colour=colour_feature(rgb[instance_pixels])))
+                                            point=point,
+                                            colour=colour_feature(colour_pixels(observation.rgb, instance.mask))))
         return detections
 
     def depth(self, observation: Observation, intrinsics: Intrinsics) -> np.ndarray:

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from hiprl.perception.colour import FEATURE_SIZE, ColourNamer, colour_feature, fit, house_views
+from hiprl.perception.colour import FEATURE_SIZE, ColourNamer, colour_feature, colour_pixels, fit, house_views
 from hiprl.sim.house_layout import COLOUR_RGB, COLOURS
 
 
@@ -32,6 +32,21 @@ def test_a_fitted_namer_recovers_the_colours_of_shaded_pixels():
     test = [(colour, shaded_view(colour, rng)) for colour in COLOURS for _ in range(20)]
     right = [namer.name(colour_feature(pixels)) == colour for colour, pixels in test]
     assert np.mean(right) >= 0.95
+
+
+def test_a_predicted_masks_colour_is_read_inside_its_rim():
+    # A grey object's mask that bleeds a pixel onto the white wall all round it.
+    rgb = np.tile(material_pixels("white", 1), (12, 12, 1)).reshape(12, 12, 3)
+    rgb[3:9, 3:9] = material_pixels("grey", 1)
+    mask = np.zeros((12, 12), dtype=bool)
+    mask[2:10, 2:10] = True
+    namer = ColourNamer.load()
+    assert namer.name(colour_feature(rgb[mask])) == "white"  # the rim is over a third of the mask
+    assert namer.name(colour_feature(colour_pixels(rgb, mask))) == "grey"
+    # A mask too thin to have an interior of enough pixels is read whole.
+    sliver = np.zeros((12, 12), dtype=bool)
+    sliver[5, 1:11] = True
+    assert (colour_pixels(rgb, sliver) == rgb[sliver]).all()
 
 
 def test_the_feature_is_fixed_size_in_unit_range_and_ignores_pixel_order():

@@ -29,6 +29,7 @@ from hiprl.config import register_configs
 from hiprl.errors import ConfigError
 from hiprl.ontology import EQA, IQUAD, IQUAD_CLASSES
 from hiprl.perception import GroundTruthDetector, dataset, learned
+from hiprl.perception.colour import colour_feature, colour_pixels
 from hiprl.perception.dataset import DatasetSpec, FrameDataset, open_dataset, split_poses
 from hiprl.perception.labels import class_in_vocabulary, label_classes
 from hiprl.perception.learned import WEIGHTS_FORMAT, LearnedDetector
@@ -306,8 +307,12 @@ def test_learned_detections_in_a_house_are_named_sized_and_coloured_as_the_gt_de
     mine = sorted(detector.detect(view, intrinsics), key=lambda d: (d.object_class, d.box.min))
     truth = sorted(GroundTruthDetector().detect(view, intrinsics), key=lambda d: (d.object_class, d.box.min))
     assert len(truth) >= 2 and all(d.object_class in EQA.classes for d in truth)
-    assert [(d.object_class, d.pixels, d.colour) for d in mine] == [
-        (d.object_class, d.pixels, d.colour) for d in truth]
+    assert [(d.object_class, d.pixels) for d in mine] == [(d.object_class, d.pixels) for d in truth]
+    # A learned mask's colour is read from its interior (`colour_pixels`), the GT's from all of it.
+    interiors = {(class_in_vocabulary(name, EQA), int((view.segmentation == index).sum())):
+                 colour_feature(colour_pixels(view.rgb, view.segmentation == index))
+                 for index, name in enumerate(view.instance_ids) if (view.segmentation == index).any()}
+    assert [d.colour for d in mine] == [interiors[d.object_class, d.pixels] for d in truth]
     for learned_detection, true in zip(mine, truth, strict=True):
         np.testing.assert_allclose(learned_detection.box.min, true.box.min, atol=1e-5)
         np.testing.assert_allclose(learned_detection.box.max, true.box.max, atol=1e-5)

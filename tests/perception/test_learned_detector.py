@@ -220,6 +220,7 @@ class ScaledDepth:
     """A depth estimator that sees everything `factor` times as far as the sensor does."""
 
     depth_modalities = ("depth",)
+    depth_relative_error = 0.0
 
     def __init__(self, factor: float):
         self.factor = factor
