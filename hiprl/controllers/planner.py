@@ -22,7 +22,7 @@ container): replanning would start from the state the plan already
 expected, so it would only cost time.
 
 With a detector that knows no ids (a learned one), the Planner chooses where to stand
-on its own map (`interaction_pose_near`), names targets by image point (the Observer's),
+on its own map (`interaction_pose_near`; in a doorway's opening, `doorway_pose`), names targets by image point (the Observer's),
 retries a location chosen on the map that it could not reach, and believes the simulator's
 "already open" and "already closed"; a door it opened at a point it closes at that point.
 
@@ -86,6 +86,10 @@ RELEVANT_RECEPTACLES: dict[str, Callable[[str, Goal], bool]] = {
 #: Ids of the objects `search_unseen` assumes; a plan never gets to pick one up, since
 #: opening its receptacle checks it, which changes the facts and so replans.
 UNSEEN_PREFIX = "unseen-in|"
+#: A doorway frame's box is its wall's normal thinner than this share of its other side.
+DOORWAY_DEPTH_RATIO = 0.6
+#: Cells from a doorway frame's centre (either way) that its standing cell may be.
+DOORWAY_SEARCH = 1
 #: Walks to a location chosen on the map that may fail before its receptacle is unreachable.
 MAP_POSE_ATTEMPTS = 3
 #: The simulator's replies to an open or close of something already in that state, and the
@@ -159,6 +163,36 @@ def interaction_pose_near(view: KnowledgeView, receptacle: KnownReceptacle) -> A
     pitch = math.degrees(math.atan2(CAMERA_HEIGHT - cy, max(math.hypot(cx - x, cz - z), 1e-6)))
     horizon = min(HORIZONS, key=lambda h: abs(h - pitch))
     return AgentPose(x=x, z=z, rotation=rotation, horizon=horizon)
+
+
+def doorway_pose(view: KnowledgeView, receptacle: KnownReceptacle, here: AgentPose) -> AgentPose | None:
+    """Where to look through a doorway the detector gave no pose (no layout id): standing in its
+    opening, on the cell nearest its frame's centre that the map does not call occupied (within
+    DOORWAY_SEARCH cells), level, facing away from `here` across the wall (the agent sees a
+    doorway from one side; `_look_back` turns to the other). A pose merely within reach of the
+    frame, as for furniture, would count a doorway in view as looked through from the room the
+    agent stands in. The wall's normal is the frame box's thinner side when the box says so
+    clearly (a frame is a wall's thickness deep and a doorway wide); else, from one view, the
+    way from `here` to it. None when every cell near the centre is occupied."""
+    space = view.space
+    cx, _, cz = receptacle.record.box.centre
+    sx, _, sz = receptacle.record.box.size
+    a, b = space.frame.index((round(cx / GRID_SIZE), round(cz / GRID_SIZE)))
+    candidates = [(abs(da) + abs(db), da, db) for da in range(-DOORWAY_SEARCH, DOORWAY_SEARCH + 1)
+                  for db in range(-DOORWAY_SEARCH, DOORWAY_SEARCH + 1)
+                  if 0 <= a + da < space.frame.shape[0] and 0 <= b + db < space.frame.shape[1]
+                  and space.cells[a + da, b + db] != OCCUPIED]
+    if not candidates:
+        return None
+    _, da, db = min(candidates)
+    x, z = space.frame.cell((a + da, b + db))
+    dx, dz = cx - here.x, cz - here.z
+    if min(sx, sz) < DOORWAY_DEPTH_RATIO * max(sx, sz):
+        along_x = sx < sz
+    else:
+        along_x = abs(dx) >= abs(dz)
+    rotation = (90 if dx >= 0 else 270) if along_x else (0 if dz >= 0 else 180)
+    return AgentPose(x=x * GRID_SIZE, z=z * GRID_SIZE, rotation=rotation, horizon=0)
 
 
 class PlannerController:
@@ -267,7 +301,9 @@ class PlannerController:
         for known in self.view.receptacles():
             if known.status.unreachable or not relevant_receptacle(known) or self._subject_elsewhere(known):
                 continue
-            pose = known.record.interaction_pose or interaction_pose_near(self.view, known)
+            pose = known.record.interaction_pose or (
+                doorway_pose(self.view, known, here) if known.receptacle_class == DOORWAY
+                else interaction_pose_near(self.view, known))
             if pose is None or not self.navigator.frame.contains(pose.cell):
                 continue
             poses.setdefault(_pose_key(pose), pose)

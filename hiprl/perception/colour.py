@@ -68,8 +68,9 @@ def colour_pixels(rgb: np.ndarray, mask: np.ndarray) -> np.ndarray:
     interior (the pixels whose four neighbours are in the mask too) when that holds MIN_PIXELS,
     else all of it. A network's mask bleeds a pixel into what lies around the object (floor,
     wall), which moves the feature's 95th percentile most: on objects of the unseen houses
-    seen from their viewing poses, the shipped namer names 97% of the learned masks' interiors
-    right and 91% of the whole masks (99.7% of the true masks)."""
+    seen from their viewing poses, the shipped namer names 96.0% of the learned masks' interiors
+    right and 92.5% of the whole masks (98.7% of the true masks;
+    benchmarks/perception/colour_learned.md)."""
     padded = np.pad(mask, 1)
     core = mask & padded[:-2, 1:-1] & padded[2:, 1:-1] & padded[1:-1, :-2] & padded[1:-1, 2:]
     return rgb[core] if int(core.sum()) >= MIN_PIXELS else rgb[mask]

@@ -1,13 +1,16 @@
-"""Mapping and walking with estimated depth (the learned network's, `depth_relative_error` > 0),
-on the stand-in kitchen (tests/controllers/fake_kitchen.py): its error must neither put walls on
-the floor nor wall the agent in."""
+"""Acting on a learned network's beliefs: mapping with estimated depth (`depth_relative_error` >
+0), on the stand-in kitchen (tests/controllers/fake_kitchen.py), whose error must not put walls
+on the floor; and where to stand to look through a doorway that has no pose from the layout."""
 
 from dataclasses import dataclass
 
+import numpy as np
 from fake_kitchen import FakeKitchen
 
 from hiprl.controllers import Actor, NavigationConfig, Navigator
-from hiprl.knowledge import FREE, OCCUPIED, GridFrame, KnowledgeState
+from hiprl.controllers.planner import doorway_pose
+from hiprl.knowledge import FREE, OCCUPIED, Box3D, GridFrame, KnowledgeState
+from hiprl.sim.types import AgentPose
 
 SCENE = "FloorPlan1"
 
@@ -55,3 +58,36 @@ def test_the_depths_error_widens_the_maps_height_tests():
     allowed_for = false_obstacles(ShortDepth(depth_relative_error=0.1))
     assert exact_belief > 10
     assert allowed_for <= exact_belief / 3
+
+
+def doorway_in(cells: np.ndarray, centre, size):
+    knowledge = KnowledgeState(GridFrame(origin=(0, 0), shape=cells.shape))
+    knowledge.claim_space().set_cells(cells)
+    record_id = knowledge.claim_detections().add_receptacle("doorway", Box3D.from_centre(centre, size), 1.0,
+                                                            None, False, None)
+    return knowledge.view, knowledge.view.receptacle(record_id)
+
+
+def test_a_doorway_is_looked_through_from_its_opening_facing_away_from_the_agent():
+    # A frame in a wall along x (thin in z) whose opening's middle cell is (8, 12).
+    cells = np.full((20, 20), FREE, dtype=np.int8)
+    view, frame = doorway_in(cells, (2.0, 1.0, 3.0), (1.1, 2.0, 0.2))
+    from_south = doorway_pose(view, frame, AgentPose(x=1.0, z=1.0, rotation=90, horizon=30))
+    assert (from_south.cell, from_south.rotation, from_south.horizon) == ((8, 12), 0, 0)
+    assert doorway_pose(view, frame, AgentPose(x=3.0, z=4.5, rotation=0, horizon=0)).rotation == 180
+    # A box that does not tell the wall's normal (seen from one side only): the way to it.
+    view, square = doorway_in(cells, (2.0, 1.0, 3.0), (0.5, 2.0, 0.5))
+    assert doorway_pose(view, square, AgentPose(x=0.0, z=2.75, rotation=0, horizon=0)).rotation == 90
+
+
+def test_a_doorways_cell_mapped_occupied_gives_way_to_the_nearest_one_that_is_not():
+    # The frame's jambs, mapped from depth, often fill the opening's cell.
+    cells = np.full((20, 20), FREE, dtype=np.int8)
+    cells[8, 12] = OCCUPIED
+    view, frame = doorway_in(cells, (2.0, 1.0, 3.0), (1.1, 2.0, 0.2))
+    pose = doorway_pose(view, frame, AgentPose(x=1.0, z=1.0, rotation=0, horizon=0))
+    a, b = pose.cell
+    assert abs(a - 8) + abs(b - 12) == 1
+    cells[7:10, 11:14] = OCCUPIED
+    view, frame = doorway_in(cells, (2.0, 1.0, 3.0), (1.1, 2.0, 0.2))
+    assert doorway_pose(view, frame, AgentPose(x=1.0, z=1.0, rotation=0, horizon=0)) is None
