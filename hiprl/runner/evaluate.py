@@ -291,7 +291,9 @@ def evaluate(cfg: DictConfig) -> dict[str, Any]:
     choices = HydraConfig.get().runtime.choices
     logger = build(cfg.logger)
     logger.start(out_dir, name=out_dir.name, config=OmegaConf.to_container(cfg, resolve=True))
-    build(cfg.perception)  # missing or mismatched weights fail in one line before episodes are drawn
+    # Missing or mismatched weights and checkpoints fail in one line before episodes are drawn
+    # (EQA's questions take half a minute to generate); the workers build their own.
+    build_agent(cfg.controller, cfg)
     task = build(cfg.task)
     episodes = list(task.episodes(cfg.split, count=cfg.eval.episodes, seed=cfg.seed))
     reference_from = cfg.eval.reference_from
