@@ -14,17 +14,16 @@ from __future__ import annotations
 
 import argparse
 import json
-import zlib
 from pathlib import Path
 
 import numpy as np
 import torch
 
 from hiprl.ontology import EQA
-from hiprl.perception.colour import MIN_PIXELS, ColourNamer, colour_feature, colour_pixels
+from hiprl.perception.colour import MIN_PIXELS, ColourNamer, colour_feature, colour_pixels, object_views
 from hiprl.perception.learned import LearnedDetector
-from hiprl.sim.house import HouseSimulator
-from hiprl.sim.house_layout import UNSEEN_HOUSES, house_name, load_house, viewing_poses
+from hiprl.sim.house_layout import UNSEEN_HOUSES, house_name
+from hiprl.sim.render import intrinsics
 
 SIZE = 64
 MATCH_IOU = 0.5
@@ -35,30 +34,21 @@ def measure(houses: int, views: int, seed: int) -> dict:
     torch.set_num_threads(1)
     namer = ColourNamer.load()
     detector = LearnedDetector(image_size=(SIZE, SIZE), vocabulary=EQA)
+    camera = intrinsics(SIZE, SIZE)  # the houses' camera, as the simulator renders it
     right = dict.fromkeys(READINGS, 0)
     seen = matched = 0
     for index in range(houses):
-        scene = house_name("unseen", index)
-        layout = load_house(scene)
-        with HouseSimulator(layout, width=SIZE, height=SIZE) as sim:
-            for obj in layout.objects:
-                poses = viewing_poses(layout, obj.object_id)
-                rng = np.random.default_rng([zlib.crc32(scene.encode()), zlib.crc32(obj.object_id.encode()), seed])
-                for pose_index in rng.permutation(len(poses))[:views]:
-                    view = sim.reset(seed, pose=poses[pose_index], modalities=("rgb", "segmentation"))
-                    truth = view.segmentation == view.instance_ids.index(obj.object_id)
-                    if truth.sum() < MIN_PIXELS:
-                        continue
-                    seen += 1
-                    instances, _ = detector.predict(view.rgb, view.pose.horizon, sim.intrinsics)
-                    overlaps = [(instance.mask & truth).sum() / (instance.mask | truth).sum() for instance in instances]
-                    if not overlaps or max(overlaps) < MATCH_IOU:
-                        continue
-                    matched += 1
-                    predicted = instances[int(np.argmax(overlaps))].mask
-                    pixels = (view.rgb[truth], view.rgb[predicted], colour_pixels(view.rgb, predicted))
-                    for reading, chosen in zip(READINGS, pixels):
-                        right[reading] += namer.name(colour_feature(chosen)) == obj.colour
+        for obj, view, truth in object_views(house_name("unseen", index), views, seed, SIZE):
+            seen += 1
+            instances, _ = detector.predict(view.rgb, view.pose.horizon, camera)
+            overlaps = [(instance.mask & truth).sum() / (instance.mask | truth).sum() for instance in instances]
+            if not overlaps or max(overlaps) < MATCH_IOU:
+                continue
+            matched += 1
+            predicted = instances[int(np.argmax(overlaps))].mask
+            pixels = (view.rgb[truth], view.rgb[predicted], colour_pixels(view.rgb, predicted))
+            for reading, chosen in zip(READINGS, pixels):
+                right[reading] += namer.name(colour_feature(chosen)) == obj.colour
     return {"houses": houses, "views_per_object": views, "seed": seed, "views": seen, "matched": matched,
             "match_iou": MATCH_IOU, "accuracy": {reading: right[reading] / max(matched, 1) for reading in READINGS}}
 

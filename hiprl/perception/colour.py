@@ -28,13 +28,14 @@ import argparse
 import functools
 import json
 import zlib
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from hiprl.sim.house_layout import COLOURS, house_name, load_house, viewing_poses
+from hiprl.sim.house_layout import COLOURS, HouseObject, house_name, load_house, viewing_poses
+from hiprl.sim.types import Observation
 
 PERCENTILES = (50, 95)  # per channel, in this order: the feature is (R50, G50, B50, R95, G95, B95)
 FEATURE_SIZE = 3 * len(PERCENTILES)
@@ -167,15 +168,15 @@ class ColourView:
     pixels: int
 
 
-def house_views(scene: str, views_per_object: int = VIEWS_PER_OBJECT, seed: int = 0,
-                size: int = IMAGE_SIZE) -> list[ColourView]:
-    """Every object of a house from up to `views_per_object` of its viewing poses (drawn by the
-    house, the object and `seed`), rendered at size x size; views where the object's mask covers
-    fewer than MIN_PIXELS pixels are left out."""
+def object_views(scene: str, views_per_object: int = VIEWS_PER_OBJECT, seed: int = 0,
+                 size: int = IMAGE_SIZE) -> Iterator[tuple[HouseObject, Observation, np.ndarray]]:
+    """(object, observation, its true mask) for every object of a house from up to
+    `views_per_object` of its viewing poses (drawn by the house, the object and `seed`), rendered
+    at size x size with RGB and segmentation; views where the object's mask covers fewer than
+    MIN_PIXELS pixels are left out."""
     from hiprl.sim.house import HouseSimulator  # rendering needs MuJoCo; naming does not
 
     layout = load_house(scene)
-    views = []
     with HouseSimulator(layout, width=size, height=size) as sim:
         for obj in layout.objects:
             poses = viewing_poses(layout, obj.object_id)
@@ -184,11 +185,16 @@ def house_views(scene: str, views_per_object: int = VIEWS_PER_OBJECT, seed: int 
                 observation = sim.reset(seed, pose=poses[index], modalities=("rgb", "segmentation"))
                 # By id, not by the layout's order: the image may hold other instances (doorways).
                 mask = observation.segmentation == observation.instance_ids.index(obj.object_id)
-                pixels = int(mask.sum())
-                if pixels >= MIN_PIXELS:
-                    views.append(ColourView(scene, obj.object_id, obj.object_type, obj.colour,
-                                            colour_feature(observation.rgb[mask]), pixels))
-    return views
+                if int(mask.sum()) >= MIN_PIXELS:
+                    yield obj, observation, mask
+
+
+def house_views(scene: str, views_per_object: int = VIEWS_PER_OBJECT, seed: int = 0,
+                size: int = IMAGE_SIZE) -> list[ColourView]:
+    """The colour feature of every view `object_views` gives, labelled with the object's colour."""
+    return [ColourView(scene, obj.object_id, obj.object_type, obj.colour, colour_feature(observation.rgb[mask]),
+                       int(mask.sum()))
+            for obj, observation, mask in object_views(scene, views_per_object, seed, size)]
 
 
 def split_views(split: str, houses: int, views_per_object: int = VIEWS_PER_OBJECT, seed: int = 0,
