@@ -54,13 +54,15 @@ class EpisodeWorker:
     """Builds one config's components once; runs and scores episodes with them.
 
     With `reference_rows` (from `load_reference_rows`) the reference and baseline
-    controllers are not built: their results for each episode are looked up.
+    controllers are not built: their results for each episode are looked up. An `agent`
+    already built from `cfg.controller` is used instead of building another.
     """
 
-    def __init__(self, cfg: DictConfig, reference_rows: dict[tuple[str, int, str], dict] | None = None):
+    def __init__(self, cfg: DictConfig, reference_rows: dict[tuple[str, int, str], dict] | None = None,
+                 agent: Any = None):
         self.cfg = cfg
         self.task = build(cfg.task)
-        self.agent = build_agent(cfg.controller, cfg)
+        self.agent = agent if agent is not None else build_agent(cfg.controller, cfg)
         self.reference_rows = reference_rows
         if reference_rows is None:
             same_as_agent = cfg.eval.reference == cfg.controller
@@ -152,16 +154,18 @@ class _EpisodeActor:
         return position, self.worker.run(episode)
 
 
-def iter_results(cfg: DictConfig, episodes: list[Any],
-                 reference_rows: dict | None = None) -> Iterator[tuple[int, dict[str, Any]]]:
+def iter_results(cfg: DictConfig, episodes: list[Any], reference_rows: dict | None = None,
+                 agent: Any = None) -> Iterator[tuple[int, dict[str, Any]]]:
     """(episode index, result) as episodes finish, in any order when there are several workers.
-    `eval.backend=ray` runs them on `eval.workers` Ray actors; the results are the same."""
+    `eval.backend=ray` runs them on `eval.workers` Ray actors; the results are the same. `agent`,
+    built from `cfg.controller`, runs the episodes when they run in this process (one worker);
+    worker processes build their own."""
     if Backend(cfg.eval.backend) is Backend.ray:
         yield from _ray_results(cfg, episodes, reference_rows)
         return
     if cfg.eval.workers == 1:
         with one_torch_thread():
-            worker = EpisodeWorker(cfg, reference_rows)
+            worker = EpisodeWorker(cfg, reference_rows, agent)
             for index, episode in enumerate(episodes):
                 yield index, worker.run(episode)
         return
@@ -232,12 +236,13 @@ def resumed_results(partial: Path, fingerprint: str, episodes: list[Any]) -> dic
 
 
 def run_episodes(cfg: DictConfig, episodes: list[Any], partial: Path, reference_rows: dict | None = None,
-                 identity: dict[str, Any] | None = None) -> tuple[list[dict[str, Any]], int]:
+                 identity: dict[str, Any] | None = None, agent: Any = None) -> tuple[list[dict[str, Any]], int]:
     """Results of every episode, in episode order, with a progress bar, and how many of them
     an earlier, interrupted run of the same config had left in `partial`. Each new result is
     appended to `partial` as it arrives, so a long run shows (and keeps) its progress; its
     first line names the config's fingerprint and, as `run`, `identity` (what the run is: task,
-    controller, ..., so that a report can place a committed partial run without its .hydra/)."""
+    controller, ..., so that a report can place a committed partial run without its .hydra/).
+    `agent` as for iter_results."""
     fingerprint = run_fingerprint(cfg)
     results = resumed_results(partial, fingerprint, episodes)
     resumed = len(results)
@@ -247,7 +252,7 @@ def run_episodes(cfg: DictConfig, episodes: list[Any], partial: Path, reference_
         stream.write(json.dumps({"config_sha256": fingerprint, **({"run": identity} if identity else {})}) + "\n")
         stream.writelines(json.dumps({"index": i, **results[i]}) + "\n" for i in sorted(results))
         stream.flush()
-        for position, result in iter_results(cfg, [episodes[i] for i in todo], reference_rows):
+        for position, result in iter_results(cfg, [episodes[i] for i in todo], reference_rows, agent):
             if progress is None:  # after the first episode: components built, checkpoints loaded
                 progress = tqdm(total=len(episodes), initial=resumed, desc="episodes", unit="ep",
                                 disable=not cfg.eval.progress, file=sys.stderr)
@@ -292,8 +297,12 @@ def evaluate(cfg: DictConfig) -> dict[str, Any]:
     logger = build(cfg.logger)
     logger.start(out_dir, name=out_dir.name, config=OmegaConf.to_container(cfg, resolve=True))
     # Missing or mismatched weights and checkpoints fail in one line before episodes are drawn
-    # (EQA's questions take half a minute to generate); the workers build their own.
-    build_agent(cfg.controller, cfg)
+    # (EQA's questions take half a minute to generate). Episodes run in this process reuse this
+    # agent; worker processes build their own, so there it is dropped at once (with its planner's
+    # translator process).
+    agent = build_agent(cfg.controller, cfg)
+    if Backend(cfg.eval.backend) is Backend.ray or cfg.eval.workers != 1:
+        agent = None
     task = build(cfg.task)
     episodes = list(task.episodes(cfg.split, count=cfg.eval.episodes, seed=cfg.seed))
     reference_from = cfg.eval.reference_from
@@ -310,7 +319,7 @@ def evaluate(cfg: DictConfig) -> dict[str, Any]:
         "seed": cfg.seed,
     }
     planned = {"episodes": len(episodes), "appearance": OmegaConf.select(cfg, "simulator.appearance")}
-    results, resumed = run_episodes(cfg, episodes, partial, reference_rows, {**identity, **planned})
+    results, resumed = run_episodes(cfg, episodes, partial, reference_rows, {**identity, **planned}, agent)
     seconds = time.perf_counter() - started  # this run's: episodes resumed from an earlier one cost none
     record_keys = {f.name for f in fields(EpisodeRecord)}
     records = [EpisodeRecord(text=result[task.text_field], **{k: v for k, v in result.items() if k in record_keys})

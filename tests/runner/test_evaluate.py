@@ -118,7 +118,7 @@ def test_episodes_run_with_torch_on_one_thread(monkeypatch) -> None:
     from hiprl.runner import evaluate as evaluation
 
     class CountingWorker:
-        def __init__(self, cfg, reference_rows=None):
+        def __init__(self, cfg, reference_rows=None, agent=None):
             pass
 
         def run(self, episode):
@@ -137,3 +137,17 @@ def test_episodes_run_with_torch_on_one_thread(monkeypatch) -> None:
     finally:
         torch.set_num_threads(threads)
         evaluation._worker = None
+
+
+def test_episodes_in_this_process_reuse_the_controller_already_built(monkeypatch) -> None:
+    """The evaluating process builds its controller first (a bad checkpoint fails before episodes
+    are drawn); with one worker that controller runs the episodes instead of a second copy."""
+    from hiprl.runner import evaluate as evaluation
+
+    built = []
+    monkeypatch.setattr(evaluation, "build_agent", lambda node, cfg: built.append(node) or f"agent of {node}")
+    monkeypatch.setattr(evaluation, "build", lambda node, **kwargs: None)
+    cfg = OmegaConf.create({"eval": {"backend": "local", "workers": 1}, "controller": "hiprl", "task": "iqa"})
+    worker = evaluation.EpisodeWorker(cfg, reference_rows={}, agent="agent built before")
+    assert worker.agent == "agent built before" and built == []
+    assert evaluation.EpisodeWorker(cfg, reference_rows={}).agent == "agent of hiprl"

@@ -197,7 +197,7 @@ def test_a_stopped_evaluation_is_reported_as_partial_without_its_hydra_folder(tm
 
     from hiprl.runner import evaluate as evaluation
 
-    def one_then_stop(cfg, episodes, reference_rows):
+    def one_then_stop(cfg, episodes, reference_rows, agent):
         yield 0, {"scene": episodes[0].scene, "seed": episodes[0].seed}
         raise KeyboardInterrupt
 
