@@ -301,7 +301,11 @@ class PlannerController:
         for known in self.view.receptacles():
             if known.status.unreachable or not relevant_receptacle(known) or self._subject_elsewhere(known):
                 continue
-            pose = known.record.interaction_pose or (
+            opened_from = self._opened_at.get(known.record_id)
+            # A door this agent opened by image point is closed from where it was opened, at the
+            # point it was opened at: its record's box grows as the open door is seen, and a pose
+            # chosen afresh from it may show only a neighbouring door (left open, the task fails).
+            pose = (opened_from[0] if opened_from is not None else None) or known.record.interaction_pose or (
                 doorway_pose(self.view, known, here) if known.receptacle_class == DOORWAY
                 else interaction_pose_near(self.view, known))
             if pose is None or not self.navigator.frame.contains(pose.cell):
@@ -408,7 +412,8 @@ class PlannerController:
         if isinstance(action, (OpenObject, CloseObject, PutObject)):
             known = self.view.receptacle(action.receptacle)
             opened_here = self._opened_at.get(action.receptacle)
-            if opened_here is not None and opened_here[0] == self.actor.pose:
+            at_opening_point = opened_here is not None and opened_here[0] == self.actor.pose
+            if at_opening_point:
                 # The door this agent opened from here is where it pointed then; a detection
                 # matched afresh may be a neighbouring door, which leaves this one open.
                 target = {"point": opened_here[1]}
@@ -419,6 +424,13 @@ class PlannerController:
                 self._failure = "nothing of it in view to act on"
                 return False
             step = self.actor.step(type(action).__name__, **target)
+            if isinstance(action, CloseObject) and at_opening_point and not step.success:
+                # Swung open, a door may have left the point it was opened at, uncovering another
+                # door ("already closed") or nothing: the reply is not about this one, which is
+                # named afresh from the view.
+                fresh = self._target(known.record, known.receptacle_class)
+                if fresh is not None and fresh != target:
+                    step = self.actor.step("CloseObject", **fresh)
             self._failure = step.error
             if isinstance(action, OpenObject) and step.success:
                 self.writer.set_status(action.receptacle, opened=True, checked=True)

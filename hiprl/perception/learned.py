@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 import torch
+from scipy.ndimage import distance_transform_edt
 
 from hiprl.artifacts import CheckpointError, read_checkpoint
 from hiprl.errors import ConfigError
@@ -96,6 +97,20 @@ def load_perception_weights(path: str | Path, image_size: Sequence[int] | None =
         problem = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
         raise CheckpointError(f"{path} does not hold a loadable perception network ({problem}): {how}") from None
     return network.eval(), contents
+
+
+def interior_point(mask: np.ndarray) -> tuple[float, float]:
+    """The image point (x, y in [0, 1]) an interaction names a predicted (H, W) mask's object
+    by: its pixel farthest from the mask's edge (the nearest the mask's mean among equals). A
+    predicted mask bleeds onto what surrounds the object and can join two objects into one; the
+    pixel nearest its mean can then fall between them (on a counter, the gap between two doors),
+    its deepest pixel stays on one of them."""
+    height, width = mask.shape
+    depth_inside = distance_transform_edt(np.pad(mask, 1))[1:-1, 1:-1]
+    rows, cols = np.nonzero(depth_inside == depth_inside.max())
+    all_rows, all_cols = np.nonzero(mask)
+    nearest = int(np.argmin((rows - all_rows.mean()) ** 2 + (cols - all_cols.mean()) ** 2))
+    return (cols[nearest] + 0.5) / width, (rows[nearest] + 0.5) / height
 
 
 class LearnedDetector:
@@ -190,9 +205,9 @@ class LearnedDetector:
             instance_pixels = np.flatnonzero(instance.mask)
             lifted = box_of_pixels(instance_pixels, depth, observation.pose, intrinsics, self.min_pixels)
             if lifted is not None:
-                box, pixels, point = lifted
+                box, pixels, _ = lifted
                 detections.append(Detection(self.classes[instance.object_class], box, instance.score, pixels,
-                                            point=point,
+                                            point=interior_point(instance.mask),
                                             colour=colour_feature(colour_pixels(observation.rgb, instance.mask))))
         return detections
 

@@ -126,3 +126,42 @@ def test_a_door_is_closed_where_it_was_opened():
     assert run.planner._execute(CloseObject("agent0", "here", record_id), None), run.planner._failure
     assert not sim.opened
     assert not run.knowledge.view.receptacle(record_id).status.opened
+
+
+def test_a_door_opened_by_image_point_stays_where_it_was_opened_until_closed():
+    # The map would place this cabinet's location elsewhere (interaction_pose_near); once the agent
+    # has opened it from here, the plan must come back here to close it, where its point is known.
+    cabinet = receptacle("Cabinet")
+    _sim, run, record_id = _episode_facing(cabinet)
+    assert interaction_pose_near(run.knowledge.view, run.knowledge.view.receptacle(record_id)) != cabinet.opening_pose
+
+    def located_at():
+        _, poses, receptacles_at = run.planner.planning_state()
+        return [poses[name] for name, records in receptacles_at.items() if record_id in records]
+
+    assert run.planner._execute(OpenObject("agent0", "here", record_id), None)
+    assert located_at() == [cabinet.opening_pose]
+    assert run.planner._execute(CloseObject("agent0", "here", record_id), None)
+    assert located_at() == [interaction_pose_near(run.knowledge.view, run.knowledge.view.receptacle(record_id))]
+
+
+def test_a_door_that_uncovers_another_at_its_point_is_closed_by_a_fresh_look():
+    # Swung open, a door can show another, closed door at the point it was opened at. The
+    # "already closed" reply is then about that other door: this one is named afresh from the
+    # view and closed, not believed closed and left open (which fails a VSP task at its end).
+    sim, run, record_id = _episode_facing(receptacle("Cabinet"))
+    assert run.planner._execute(OpenObject("agent0", "here", record_id), None)
+    (door,) = sim.opened
+    other = next(c for c in sorted(cabinets() - {door}) if sim._reachable(c) == "")
+    stored = run.planner._opened_at[record_id][1]
+    shows = sim._object_at
+    sim._object_at = lambda at: other if at == stored else shows(at)
+    # The view's detection of this door (the fake draws an open door flat, so that the
+    # detection the Observer matches would be a neighbour's; take the door's own pixels).
+    observation = sim.observe(("segmentation",))
+    rows, cols = np.nonzero(observation.segmentation == observation.instance_ids.index(door))
+    door_point = ((cols[0] + 0.5) / observation.segmentation.shape[1], (rows[0] + 0.5) / observation.segmentation.shape[0])
+    run.planner._target = lambda record, record_class: {"point": door_point}
+    assert run.planner._execute(CloseObject("agent0", "here", record_id), None), run.planner._failure
+    assert not sim.opened and door_point != stored
+    assert not run.knowledge.view.receptacle(record_id).status.opened

@@ -15,7 +15,7 @@ from test_perception_training import TINY_NETWORK, synthetic_frames
 from hiprl.artifacts import CheckpointError
 from hiprl.ontology import IQUAD_CLASSES
 from hiprl.perception import Detector, GroundTruthDetector, iquad_class_of_instance
-from hiprl.perception.learned import LearnedDetector
+from hiprl.perception.learned import LearnedDetector, interior_point
 from hiprl.perception.training import PerceptionTrainingConfig, train_perception
 from hiprl.runner.build import build
 from hiprl.sim.types import AgentPose
@@ -299,3 +299,19 @@ def test_the_two_halves_of_learned_perception_are_config_choices(choice):
     else:
         assert isinstance(detector, GroundTruthDetector)
         assert isinstance(depth_estimator_of(detector), LearnedDetector)
+
+
+def test_an_interaction_point_stays_on_the_deepest_part_of_a_predicted_mask():
+    # Two doors joined by a thin bridge (a mask run across the gap between them): the mask's mean
+    # falls on the bridge, which an image-point interaction would resolve to whatever is there.
+    mask = np.zeros((16, 16), dtype=bool)
+    mask[2:14, 1:6] = True  # the larger door
+    mask[4:10, 11:15] = True  # the smaller one
+    mask[7, 6:11] = True  # the bridge
+    x, y = interior_point(mask)
+    row, col = int(y * 16), int(x * 16)
+    assert mask[row, col] and 1 < col < 5 and 3 < row < 12  # well inside the larger door
+    # A plain blob is named at its centre.
+    blob = np.zeros((16, 16), dtype=bool)
+    blob[4:11, 4:11] = True
+    assert interior_point(blob) == (7.5 / 16, 7.5 / 16)
