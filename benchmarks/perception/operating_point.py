@@ -29,11 +29,10 @@ import torch
 from pycocotools import mask as coco_mask
 from pycocotools.coco import COCO
 from pycocotools.cocoeval import COCOeval
-from quality import SCORING, predict_split
+from quality import SCORING, detector_for, predict_split
 
-from hiprl.perception.dataset import FrameDataset, open_dataset
-from hiprl.perception.labels import label_classes, vocabulary_of_labels
-from hiprl.perception.learned import LearnedDetector, shipped_weights
+from hiprl.perception.dataset import FrameDataset
+from hiprl.perception.labels import label_classes
 
 MIN_SCORES = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7)
 MIN_PIXELS = (4, 8, 16)
@@ -120,11 +119,7 @@ def main() -> None:
     parser.add_argument("--markdown", default=None, help="write the table here")
     args = parser.parse_args()
     torch.set_num_threads(2)
-    vocabulary = vocabulary_of_labels(open_dataset(args.dataset).classes)
-    if vocabulary is None:
-        raise SystemExit(f"{args.dataset} is labelled in no vocabulary hiprl knows")
-    checkpoint = args.checkpoint or str(shipped_weights(vocabulary))
-    detector = LearnedDetector(checkpoint=checkpoint, vocabulary=vocabulary)
+    detector, vocabulary, checkpoint = detector_for(args.dataset, args.checkpoint)
     names = label_classes(vocabulary)
     scoring = SCORING[vocabulary.name]
     groups = {"all": list(range(1, len(names)))}

@@ -218,6 +218,16 @@ def markdown(report: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
+def detector_for(dataset: str, checkpoint: str | None) -> tuple[LearnedDetector, Vocabulary, str]:
+    """The detector to score on a dataset: its vocabulary from the dataset's labels, and the
+    weights named or else those shipped for that vocabulary."""
+    vocabulary = vocabulary_of_labels(open_dataset(dataset).classes)
+    if vocabulary is None:
+        raise SystemExit(f"{dataset} is labelled in no vocabulary hiprl knows")
+    checkpoint = checkpoint or str(shipped_weights(vocabulary))
+    return LearnedDetector(checkpoint=checkpoint, vocabulary=vocabulary), vocabulary, checkpoint
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--dataset", default="outputs/perception_data")
@@ -228,11 +238,7 @@ def main() -> None:
     parser.add_argument("--markdown", default=None, help="write the tables here")
     args = parser.parse_args()
     torch.set_num_threads(2)
-    vocabulary = vocabulary_of_labels(open_dataset(args.dataset).classes)
-    if vocabulary is None:
-        raise SystemExit(f"{args.dataset} is labelled in no vocabulary hiprl knows")
-    checkpoint = args.checkpoint or str(shipped_weights(vocabulary))
-    detector = LearnedDetector(checkpoint=checkpoint, vocabulary=vocabulary)
+    detector, vocabulary, checkpoint = detector_for(args.dataset, args.checkpoint)
     report: dict = {"checkpoint": Path(checkpoint).name, "image_size": list(detector.image_size), "splits": {}}
     if vocabulary is not IQUAD:  # the kitchens' report keeps its fields as they were
         report["vocabulary"] = vocabulary.name
