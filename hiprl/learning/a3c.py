@@ -395,13 +395,7 @@ class _Trainer:
         self.started = time.monotonic()
 
     def _restore(self, source: Path) -> None:
-        contents = load_checkpoint(source, task=self.task, kind=self.kind)
-        saved_network = NetworkConfig.from_dict(contents["network"])
-        if saved_network != self.network_config:
-            raise CheckpointError(f"{source} holds a network configured differently ({_differences(saved_network, self.network_config)}); "
-                                  f"train into a new output directory or use the same network settings")
-        if tuple(contents["vocabulary"]) != self.vocabulary.words:
-            raise CheckpointError(f"{source} was trained with another vocabulary; train into a new output directory")
+        contents = load_compatible_checkpoint(source, self.task, self.kind, self.network_config, self.vocabulary)
         if contents["worker_counters"].shape[0] != self.config.workers:
             raise CheckpointError(f"{source} was trained with a3c.workers={contents['worker_counters'].shape[0]}, "
                                   f"not {self.config.workers}: resume with the same number of workers")
@@ -535,6 +529,20 @@ class _NoLock:
 
     def __exit__(self, *exc: object) -> None:
         return None
+
+
+def load_compatible_checkpoint(source: str | Path, task: str, kind: str, network_config: NetworkConfig,
+                               vocabulary: Vocabulary) -> dict[str, Any]:
+    """A checkpoint's contents, after checking that its network can be loaded into one
+    configured as `network_config` over `vocabulary`; CheckpointError (one line) if not."""
+    contents = load_checkpoint(source, task=task, kind=kind)
+    saved_network = NetworkConfig.from_dict(contents["network"])
+    if saved_network != network_config:
+        raise CheckpointError(f"{source} holds a network configured differently ({_differences(saved_network, network_config)}); "
+                              f"train into a new output directory or use the same network settings")
+    if tuple(contents["vocabulary"]) != vocabulary.words:
+        raise CheckpointError(f"{source} was trained with another vocabulary; train into a new output directory")
+    return contents
 
 
 def _differences(saved: NetworkConfig, wanted: NetworkConfig) -> str:

@@ -26,7 +26,7 @@ from hiprl.artifacts import ExperimentLogger, save_checkpoint
 from hiprl.config import from_mapping
 from hiprl.controllers.navigator import NavigationConfig
 from hiprl.errors import ConfigError
-from hiprl.learning.a3c import A3CConfig, TrainingResult, train
+from hiprl.learning.a3c import A3CConfig, TrainingResult, load_compatible_checkpoint, train
 from hiprl.learning.checkpoint import CHECKPOINT_NAME, FORMAT
 from hiprl.learning.hierarchical_env import HierarchicalConfig, HierarchicalEnv
 from hiprl.learning.imitation import ImitationConfig, warm_start
@@ -108,11 +108,15 @@ def _training_episodes(task: Any, count: int, seed: int) -> list:
 
 def train_controller(settings: TrainingSettings, task: Any, make_simulator: Callable[[str], Any],
                      perception: Detector, navigation: NavigationConfig, planner: Planner, run_dir: str | Path,
-                     logger: ExperimentLogger | None = None, resume_from: str | Path | None = None) -> TrainingResult:
+                     logger: ExperimentLogger | None = None, resume_from: str | Path | None = None,
+                     init_from: str | Path | None = None) -> TrainingResult:
     """Train `settings.kind` for `task` (the runner's IQATask or VSPTask) into `run_dir`.
 
     `make_simulator(scene)` builds a room's simulator; it, the task, the detector,
     the navigation config and the planner must pickle (workers are processes).
+    A fresh run starts from `init_from`'s network when given (fine-tuning a trained
+    controller, e.g. under learned perception): a new optimizer, its own step count and
+    curves, any number of workers. A run that resumes ignores it.
     """
     environment_type = KINDS[settings.kind][1]
     factory = KitchenFactory(
@@ -131,6 +135,13 @@ def train_controller(settings: TrainingSettings, task: Any, make_simulator: Call
     run_dir = Path(run_dir)
     fresh = resume_from is None and not (run_dir / CHECKPOINT_NAME).is_file()
     initial_weights = None
+    if init_from is not None and settings.imitation.episodes > 0:
+        raise ConfigError(f"init_from={init_from} and imitation.episodes={settings.imitation.episodes} both "
+                          f"initialise the network: choose one")
+    if fresh and init_from is not None:
+        initial_weights = load_compatible_checkpoint(init_from, task.name, settings.kind, network_config,
+                                                     vocabulary)["model"]
+        metadata["init_from"] = str(init_from)
     if fresh and settings.imitation.episodes > 0:
         torch.manual_seed(settings.a3c.seed)
         network = MetaControllerNetwork(network_config)

@@ -31,8 +31,8 @@ def simulator_factory(cfg: DictConfig) -> functools.partial:
 
 
 def train_mode(cfg: DictConfig, settings: str | None = None, resume: str | None = None,
-               a3c: dict | None = None, network: dict | None = None, environment: dict | None = None,
-               imitation: dict | None = None) -> dict:
+               init_from: str | None = None, a3c: dict | None = None, network: dict | None = None,
+               environment: dict | None = None, imitation: dict | None = None) -> dict:
     """`mode=train`: trains the configured controller and writes its checkpoint and learning
     curves into the Hydra output directory."""
     runtime = HydraConfig.get().runtime
@@ -48,6 +48,7 @@ def train_mode(cfg: DictConfig, settings: str | None = None, resume: str | None 
         result = train_controller(
             loaded, task, simulator_factory(cfg),
             build(cfg.perception), build(cfg.navigation), build(cfg.planner), run_dir, logger, resume,
+            init_from,
         )
         summary = {"kind": kind, "task": task.name,
                    "hierarchical_steps": result.hierarchical_steps, "environment_steps": result.environment_steps,

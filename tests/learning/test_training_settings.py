@@ -74,3 +74,39 @@ def test_a_warm_started_run_clones_then_trains_and_keeps_the_cloned_policy(tmp_p
     assert load_policy(tmp_path / "imitation.pt", task="vsp", kind="hiprl").actions == DIRECT_CONTROLLERS
     trained = load_checkpoint(tmp_path, task="vsp", kind="hiprl")
     assert int(trained["counters"][0]) >= 3 and trained["metadata"]["imitation"]["episodes"] == 2
+
+
+def test_a_fine_tuned_run_starts_from_the_given_network_with_its_own_count(tmp_path):
+
+    from hiprl.learning.agents import shipped_checkpoint
+    from hiprl.learning.checkpoint import load_checkpoint
+
+    source = shipped_checkpoint("hiprl", "vsp")
+    command = [sys.executable, "-m", "hiprl", "mode=train", "task=vsp", "controller=hiprl", "simulator.width=32",
+               "simulator.height=32", f"mode.init_from={source}", "+mode.a3c.total_steps=3",
+               "+mode.a3c.workers=1", "+mode.a3c.progress=false", f"hydra.run.dir={tmp_path}"]
+    result = subprocess.run(command, check=False, capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr
+    trained = load_checkpoint(tmp_path, task="vsp", kind="hiprl")
+    assert trained["metadata"]["init_from"] == str(source)
+    assert 3 <= int(trained["counters"][0]) < 100  # its own count, not the source's 120,000 steps
+    start = load_checkpoint(source, task="vsp", kind="hiprl")["model"]
+    # a few small updates away from the source, where a seeded initialisation is far from it
+    moved = max(float((trained["model"][k] - start[k]).abs().max()) for k in start)
+    assert 0 < moved < 0.05
+
+
+@pytest.mark.parametrize(("overrides", "message"), [
+    (["+mode.imitation.episodes=2"], "both initialise the network: choose one"),
+    (["task=iqa"], "was trained for task=vsp, not iqa"),
+])
+def test_a_bad_fine_tuning_start_fails_in_one_line_before_training(tmp_path, overrides, message):
+    from hiprl.learning.agents import shipped_checkpoint
+
+    command = [sys.executable, "-m", "hiprl", "mode=train", "task=vsp", "controller=hiprl",
+               f"mode.init_from={shipped_checkpoint('hiprl', 'vsp')}", *overrides, f"hydra.run.dir={tmp_path}"]
+    result = subprocess.run(command, check=False, capture_output=True, text=True, timeout=120)
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0]
+    assert not (tmp_path / "checkpoint.pt").exists()
