@@ -77,7 +77,6 @@ def test_a_warm_started_run_clones_then_trains_and_keeps_the_cloned_policy(tmp_p
 
 
 def test_a_fine_tuned_run_starts_from_the_given_network_with_its_own_count(tmp_path):
-
     from hiprl.learning.agents import shipped_checkpoint
     from hiprl.learning.checkpoint import load_checkpoint
 
