@@ -330,6 +330,7 @@ def evaluate(cfg: DictConfig) -> dict[str, Any]:
     partial.unlink()
     metrics = {
         **identity,
+        "appearance": planned["appearance"],  # what the report needs of a run, without its .hydra/
         **summarize(records, task=task.name, baseline_accuracy=baseline_accuracy),
         "seconds": round(seconds, 2),
         "episodes_per_second": (len(results) - resumed) / seconds if seconds > 0 else 0.0,

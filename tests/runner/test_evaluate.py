@@ -35,7 +35,7 @@ def evaluate(run_dir: Path, *overrides: str) -> tuple[dict, list[dict]]:
 @pytest.mark.parametrize(("task", "score", "text"), [("iqa", "accuracy", "question"), ("vsp", "success", "task")])
 def test_run_writes_metrics_and_episodes(tmp_path: Path, task: str, score: str, text: str) -> None:
     metrics, episodes = evaluate(tmp_path, f"task={task}", "eval.episodes=2")
-    for key in ("task", "controller", "perception", "navigation", "split", "episodes", score,
+    for key in ("task", "controller", "perception", "navigation", "split", "appearance", "episodes", score,
                 "episode_length", "spl", "sspl"):
         assert key in metrics, key
     assert (metrics["task"], metrics["controller"], metrics["split"], metrics["episodes"]) == (task, "random", "unseen", 2)

@@ -214,6 +214,18 @@ def test_a_stopped_evaluation_is_reported_as_partial_without_its_hydra_folder(tm
     assert table_row(text, "HIP-RL")[1].startswith("partial: 1 of 3")
 
 
+def test_a_complete_run_says_its_look_without_its_hydra_folder(tmp_path: Path) -> None:
+    """results/ keeps metrics.json but not .hydra/: the look the run was evaluated in comes from
+    metrics.json, so a fresh clone's report lists it as the machine that ran it did."""
+    run = tmp_path / "runs" / "planner_only"
+    run.mkdir(parents=True)
+    (run / "metrics.json").write_text(json.dumps({**metrics("iqa", "planner_only", "mapped", 0.7),
+                                                  "appearance": "varied"}))
+    text = write_report([tmp_path / "runs"], tmp_path / "out", resamples=10).read_text()
+    listed = next(line for line in text.splitlines() if line.startswith("| `") and "planner_only" in line)
+    assert "| varied |" in listed
+
+
 def test_learning_speed_figure_from_training_curves(tmp_path: Path) -> None:
     root = sweep(tmp_path)
     curves = tmp_path / "curves"

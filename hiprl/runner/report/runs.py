@@ -205,7 +205,7 @@ def load_run(run_dir: Path) -> Run | None:
         rows = _jsonl(episodes_path) if episodes_path.is_file() else None
         return Run(run_dir, "complete", metrics["task"], metrics.get("controller"), metrics.get("perception"),
                    metrics.get("navigation"), metrics.get("split"), metrics.get("episodes"), metrics=metrics,
-                   rows=rows, appearance=config.get("appearance"))
+                   rows=rows, appearance=metrics.get("appearance") or config.get("appearance"))
     if partial.is_file() and not config.get("task"):  # a committed partial run: no .hydra/ beside it
         config = _partial_identity(partial)
     if partial.is_file() and config.get("task"):
