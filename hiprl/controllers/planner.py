@@ -301,13 +301,7 @@ class PlannerController:
         for known in self.view.receptacles():
             if known.status.unreachable or not relevant_receptacle(known) or self._subject_elsewhere(known):
                 continue
-            opened_from = self._opened_at.get(known.record_id)
-            # A door this agent opened by image point is closed from where it was opened, at the
-            # point it was opened at: its record's box grows as the open door is seen, and a pose
-            # chosen afresh from it may show only a neighbouring door (left open, the task fails).
-            pose = (opened_from[0] if opened_from is not None else None) or known.record.interaction_pose or (
-                doorway_pose(self.view, known, here) if known.receptacle_class == DOORWAY
-                else interaction_pose_near(self.view, known))
+            pose = self._receptacle_pose(known, here)
             if pose is None or not self.navigator.frame.contains(pose.cell):
                 continue
             poses.setdefault(_pose_key(pose), pose)
@@ -345,6 +339,21 @@ class PlannerController:
                               distances=distances, receptacles=tuple(receptacles), objects=tuple(objects),
                               held=held.record_id if held is not None else None)
         return state, {names[k]: poses[k] for k in names}, receptacles_at
+
+    def _receptacle_pose(self, known: KnownReceptacle, here: AgentPose) -> AgentPose | None:
+        """Where the agent stands to act on a receptacle: where it opened it, else the layout's
+        pose (GT perception), else one chosen on the map; None where there is none."""
+        opened_from = self._opened_at.get(known.record_id)
+        if opened_from is not None:
+            # A door this agent opened by image point is closed from where it was opened: its
+            # record's box grows as the open door is seen, and a pose chosen afresh from it may
+            # show only a neighbouring door (left open, the task fails).
+            return opened_from[0]
+        if known.record.interaction_pose is not None:
+            return known.record.interaction_pose
+        if known.receptacle_class == DOORWAY:
+            return doorway_pose(self.view, known, here)
+        return interaction_pose_near(self.view, known)
 
     def _plan(self):
         goal = self.view.goal
