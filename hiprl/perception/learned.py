@@ -33,7 +33,7 @@ from scipy.ndimage import distance_transform_edt
 
 from hiprl.artifacts import CheckpointError, read_checkpoint
 from hiprl.errors import ConfigError
-from hiprl.ontology import EQA, IQUAD, Vocabulary
+from hiprl.ontology import EQA, IQUAD, SMALL_OBJECT_CLASSES, Vocabulary
 from hiprl.perception.colour import colour_feature, colour_pixels
 from hiprl.perception.detector import DepthEstimator, Detection, box_of_pixels
 from hiprl.perception.geometry import Intrinsics
@@ -122,7 +122,9 @@ class LearnedDetector:
     simulator's scenes (the config reads it from the simulator's class,
     hiprl.perception.labels.simulator_vocabulary); the weights must be for them,
     and detections are named in them. Instances below `min_score` (centre
-    confidence times class probability) or `min_pixels` pixels are dropped; `centre_threshold`,
+    confidence times class probability) or `min_pixels` pixels are dropped, receptacles (and other
+    large things: classes not among the small objects) below `min_receptacle_pixels` pixels too
+    (None: `min_pixels`): a sliver of a cabinet is more often a false one; `centre_threshold`,
     `centre_kernel` and `max_centres` choose the instance centres
     (`extract_instances`). With a `depth_estimator` (the depth camera's,
     `perception=learned_masks`) masks are lifted with its depth instead of the
@@ -135,10 +137,13 @@ class LearnedDetector:
 
     def __init__(self, checkpoint: str | None = None, image_size: Sequence[int] | None = None,
                  vocabulary: Vocabulary = IQUAD, min_pixels: int = 4, min_score: float = 0.2,
-                 centre_threshold: float = 0.1, centre_kernel: int = 3, max_centres: int = 32,
+                 min_receptacle_pixels: int | None = None, centre_threshold: float = 0.1, centre_kernel: int = 3, max_centres: int = 32,
                  depth_estimator: DepthEstimator | None = None, depth_relative_error: float = 0.1):
         if min_pixels < 1:
             raise ValueError(f"min_pixels must be at least 1, got {min_pixels}")
+        if min_receptacle_pixels is not None and min_receptacle_pixels < min_pixels:
+            raise ValueError(f"min_receptacle_pixels must be at least min_pixels ({min_pixels}), "
+                             f"got {min_receptacle_pixels}")
         if not 0.0 <= min_score <= 1.0:
             raise ValueError(f"min_score must be in 0..1, got {min_score}")
         if centre_kernel < 1 or centre_kernel % 2 == 0:
@@ -157,6 +162,7 @@ class LearnedDetector:
         self.network = fused_for_inference(network)
         self.image_size: tuple[int, int] = tuple(contents["image_size"])
         self.min_pixels, self.min_score = min_pixels, min_score
+        self.min_receptacle_pixels = min_pixels if min_receptacle_pixels is None else min_receptacle_pixels
         self.centre_threshold, self.centre_kernel, self.max_centres = centre_threshold, centre_kernel, max_centres
         self.depth_estimator = depth_estimator
         self.depth_relative_error = depth_relative_error
@@ -202,11 +208,14 @@ class LearnedDetector:
         for instance in instances:
             if instance.score < self.min_score:
                 continue
+            object_class = self.classes[instance.object_class]
             instance_pixels = np.flatnonzero(instance.mask)
+            if object_class not in SMALL_OBJECT_CLASSES and instance_pixels.size < self.min_receptacle_pixels:
+                continue
             lifted = box_of_pixels(instance_pixels, depth, observation.pose, intrinsics, self.min_pixels)
             if lifted is not None:
                 box, pixels, _ = lifted
-                detections.append(Detection(self.classes[instance.object_class], box, instance.score, pixels,
+                detections.append(Detection(object_class, box, instance.score, pixels,
                                             point=interior_point(instance.mask),
                                             colour=colour_feature(colour_pixels(observation.rgb, instance.mask))))
         return detections

@@ -70,6 +70,23 @@ def test_it_detects_from_rgb_and_pose_alone(weights):
     assert [(d.object_class, d.box, d.score) for d in again] == [(d.object_class, d.box, d.score) for d in detections]
 
 
+def test_receptacles_can_need_more_pixels_than_small_objects(weights):
+    """`min_receptacle_pixels` drops receptacles smaller than it and leaves small objects to
+    `min_pixels`; below `min_pixels` it is refused."""
+    observation = RgbAndPoseOnly(rgb_of(synthetic_frames(1, seed=5)[0]), POSE)
+    every = LearnedDetector(checkpoint=str(weights), image_size=[32, 32], min_score=0.05).detect(
+        observation, intrinsics(32))
+    receptacle_sizes = sorted(d.pixels for d in every if d.is_receptacle)
+    assert receptacle_sizes, "the tiny network finds the synthetic cabinet"
+    bar = receptacle_sizes[-1] + 1  # more than any receptacle seen has
+    fewer = LearnedDetector(checkpoint=str(weights), image_size=[32, 32], min_score=0.05,
+                            min_receptacle_pixels=bar).detect(observation, intrinsics(32))
+    assert not any(d.is_receptacle for d in fewer)
+    assert [d.box for d in fewer] == [d.box for d in every if not d.is_receptacle]
+    with pytest.raises(ValueError, match="min_receptacle_pixels must be at least min_pixels"):
+        LearnedDetector(checkpoint=str(weights), min_pixels=8, min_receptacle_pixels=4)
+
+
 def test_an_observation_without_rgb_or_of_another_size_is_a_clear_error(weights):
     detector = LearnedDetector(checkpoint=str(weights))
     observation = render({}, POSE, size=32)  # depth and masks, no RGB
