@@ -35,6 +35,14 @@ SMALL_OBJECT_CLASSES: tuple[str, ...] = (
     "Lettuce", "Apple", "Knife", "Container", "Bread", "Mug",
 )
 
+
+
+def is_receptacle_class(object_class: str) -> bool:
+    """Whether a class is a receptacle (or, in EQA's houses, other furniture): anything that is
+    not one of the small objects an agent picks up."""
+    return object_class not in SMALL_OBJECT_CLASSES
+
+
 IQUAD_RECEPTACLE_CLASSES: tuple[str, ...] = (
     "Sink", "StoveBurner", "TableTop", "GarbageCan", "Microwave", "Fridge", "Cabinet",
 )

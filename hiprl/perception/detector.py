@@ -15,7 +15,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from hiprl.knowledge.records import Box3D
-from hiprl.ontology import IQUAD, SMALL_OBJECT_CLASSES, class_of_instance
+from hiprl.ontology import IQUAD, class_of_instance, is_receptacle_class
 from hiprl.perception.colour import colour_feature
 from hiprl.perception.geometry import Intrinsics, backproject
 from hiprl.perception.labels import class_in_vocabulary
@@ -47,7 +47,7 @@ class Detection:
 
     @property
     def is_receptacle(self) -> bool:
-        return self.object_class not in SMALL_OBJECT_CLASSES
+        return is_receptacle_class(self.object_class)
 
 
 @runtime_checkable

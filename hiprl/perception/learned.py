@@ -33,7 +33,7 @@ from scipy.ndimage import distance_transform_edt
 
 from hiprl.artifacts import CheckpointError, read_checkpoint
 from hiprl.errors import ConfigError
-from hiprl.ontology import EQA, IQUAD, SMALL_OBJECT_CLASSES, Vocabulary
+from hiprl.ontology import EQA, IQUAD, Vocabulary, is_receptacle_class
 from hiprl.perception.colour import colour_feature, colour_pixels
 from hiprl.perception.detector import DepthEstimator, Detection, box_of_pixels
 from hiprl.perception.geometry import Intrinsics
@@ -137,7 +137,8 @@ class LearnedDetector:
 
     def __init__(self, checkpoint: str | None = None, image_size: Sequence[int] | None = None,
                  vocabulary: Vocabulary = IQUAD, min_pixels: int = 4, min_score: float = 0.2,
-                 min_receptacle_pixels: int | None = None, centre_threshold: float = 0.1, centre_kernel: int = 3, max_centres: int = 32,
+                 min_receptacle_pixels: int | None = None, centre_threshold: float = 0.1,
+                 centre_kernel: int = 3, max_centres: int = 32,
                  depth_estimator: DepthEstimator | None = None, depth_relative_error: float = 0.1):
         if min_pixels < 1:
             raise ValueError(f"min_pixels must be at least 1, got {min_pixels}")
@@ -210,7 +211,7 @@ class LearnedDetector:
                 continue
             object_class = self.classes[instance.object_class]
             instance_pixels = np.flatnonzero(instance.mask)
-            if object_class not in SMALL_OBJECT_CLASSES and instance_pixels.size < self.min_receptacle_pixels:
+            if is_receptacle_class(object_class) and instance_pixels.size < self.min_receptacle_pixels:
                 continue
             lifted = box_of_pixels(instance_pixels, depth, observation.pose, intrinsics, self.min_pixels)
             if lifted is not None:
