@@ -31,6 +31,7 @@ from hiprl.controllers.scanner import SCAN_HORIZONS, scan_stops
 from hiprl.knowledge import Box3D, Goal, GridFrame, KnowledgeState, KnowledgeView
 from hiprl.perception import DetectionFusion, Detector, GroundTruthDetector, depth_estimator_of
 from hiprl.planning import DOMAIN_PATH, Planner, get_planner, load_domain
+from hiprl.tasks.eqa import ANSWERS as EQA_ANSWERS
 
 DEFAULT_MAX_STEPS = 1000
 GRID_MARGIN = 4  # cells of map beyond the reachable floor: the furniture and walls around it
@@ -219,5 +220,7 @@ class RandomAgent:
             guess = rng.randint(0, 3)
         elif goal.template.startswith("iqa_"):
             guess = rng.random() < 0.5
+        elif goal.template == "eqa":
+            guess = rng.choice(EQA_ANSWERS[goal.asks])
         seconds = {"total": round(time.perf_counter() - started, 4)}
         return EpisodeOutcome(guess, actor.steps, "done", [], seconds)

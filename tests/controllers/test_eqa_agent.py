@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import pytest
 
-from hiprl.controllers import OracleAgent, PlannerOnlyAgent
+from hiprl.controllers import OracleAgent, PlannerOnlyAgent, RandomAgent
 from hiprl.sim.house import HouseSimulator
 from hiprl.sim.house_layout import COLOURS
-from hiprl.tasks.eqa import eqa_episode
+from hiprl.tasks.eqa import ANSWERS, eqa_episode
 from hiprl.tasks.task import EQATask
 
 TASK = EQATask()
@@ -26,6 +26,14 @@ def test_planner_only_finds_what_is_next_to_the_subject(house):
     assert TASK.score(episode, outcome, house.metadata()).success, outcome.answer
     # It went and looked at the sink: its record is checked.
     assert any(k.receptacle_class == "sink" and k.status.checked for k in outcome.knowledge.receptacles())
+
+
+def test_random_answers_a_word_of_the_questions_type(house):
+    """The floor baseline guesses on EQA too, among the answers the question's type can have."""
+    for text, asks in (("what color is the shower?", "color"), ("what is next to the sink in the bathroom?", "relate")):
+        episode = eqa_episode("house-unseen-1", text, seed=3)
+        outcome = RandomAgent(steps=3).run_episode(house, TASK, episode)
+        assert outcome.answer in ANSWERS[asks]
 
 
 class PoseRecorder:
