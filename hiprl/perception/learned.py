@@ -124,7 +124,8 @@ class LearnedDetector:
     and detections are named in them. Instances below `min_score` (centre
     confidence times class probability) or `min_pixels` pixels are dropped, receptacles (and other
     large things: classes not among the small objects) below `min_receptacle_pixels` pixels too
-    (None: `min_pixels`): a sliver of a cabinet is more often a false one; `centre_threshold`,
+    (None: `min_pixels`): a sliver of a cabinet is more often a false one (16, the best
+    receptacle F1 in benchmarks/perception/operating_point.md); `centre_threshold`,
     `centre_kernel` and `max_centres` choose the instance centres
     (`extract_instances`). With a `depth_estimator` (the depth camera's,
     `perception=learned_masks`) masks are lifted with its depth instead of the
@@ -137,7 +138,7 @@ class LearnedDetector:
 
     def __init__(self, checkpoint: str | None = None, image_size: Sequence[int] | None = None,
                  vocabulary: Vocabulary = IQUAD, min_pixels: int = 4, min_score: float = 0.2,
-                 min_receptacle_pixels: int | None = None, centre_threshold: float = 0.1,
+                 min_receptacle_pixels: int | None = 16, centre_threshold: float = 0.1,
                  centre_kernel: int = 3, max_centres: int = 32,
                  depth_estimator: DepthEstimator | None = None, depth_relative_error: float = 0.1):
         if min_pixels < 1:

@@ -74,8 +74,8 @@ def test_receptacles_can_need_more_pixels_than_small_objects(weights):
     """`min_receptacle_pixels` drops receptacles smaller than it and leaves small objects to
     `min_pixels`; below `min_pixels` it is refused."""
     observation = RgbAndPoseOnly(rgb_of(synthetic_frames(1, seed=5)[0]), POSE)
-    every = LearnedDetector(checkpoint=str(weights), image_size=[32, 32], min_score=0.05).detect(
-        observation, intrinsics(32))
+    every = LearnedDetector(checkpoint=str(weights), image_size=[32, 32], min_score=0.05,
+                            min_receptacle_pixels=None).detect(observation, intrinsics(32))
     receptacle_sizes = sorted(d.pixels for d in every if d.is_receptacle)
     assert receptacle_sizes, "the tiny network finds the synthetic cabinet"
     bar = receptacle_sizes[-1] + 1  # more than any receptacle seen has
