@@ -108,11 +108,13 @@ def main() -> None:
 
 def write_markdown(args, seconds: dict[int, list[float]], houses: list[dict], kitchens: list[dict], load: float) -> None:
     every = [s for values in seconds.values() for s in values]
+    # The benchmark itself keeps one core busy, so a load above 1.5 means another job ran beside it.
+    machine = ("other jobs shared the cores, so wall-clock generation times are pessimistic" if load > 1.5
+               else "otherwise idle")
     lines = ["# Houses: generation time and simulator steps per second", "",
              (f"Command: `.venv/bin/python benchmarks/sim/houses.py --houses {args.houses} --steps {args.steps} "
              f"--repeats {args.repeats}` ({os.cpu_count()} cores, 1-minute load average {load:.2f} at the end of the "
-             "run: other jobs shared the cores, so wall-clock generation times are pessimistic; step rates are "
-             "per core of CPU time, as in results.md)."), "",
+             f"run: {machine}; step rates are per core of CPU time, as in results.md)."), "",
              f"## Generation (the first {args.houses} training houses)", "",
              (f"Mean {statistics.mean(every) * 1000:.0f} ms, median {statistics.median(every) * 1000:.0f} ms, "
              f"slowest {max(every) * 1000:.0f} ms a house (the target is at most 1 s)."), "",

@@ -97,7 +97,8 @@ def write_markdown(machine: dict, results: list[dict]) -> None:
              "Command: `.venv/bin/python benchmarks/sim/steps_per_second.py` "
              f"(mujoco {machine['mujoco']}, MUJOCO_GL={machine['MUJOCO_GL']}, Mesa llvmpipe with "
              f"LP_NUM_THREADS={machine['LP_NUM_THREADS']}, no GPU; {machine['cores']} cores, 1-minute load "
-             f"average {machine['load_average_1min']} at the end of the run, so other jobs shared the cores). "
+             f"average {machine['load_average_1min']} at the end of the run, "
+             f"{'so other jobs shared the cores' if machine['load_average_1min'] > 1.5 else 'otherwise idle'}). "
              "Steps per second of CPU time (per core), best (median) of the repeats; results.json also has "
              "the wall-clock rate.", "",
              f"## Default resolution ({machine['default_resolution']} x {machine['default_resolution']}), three rooms", "",
