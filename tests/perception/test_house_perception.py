@@ -17,15 +17,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
-from hydra import compose, initialize_config_dir
-from hydra.core.global_hydra import GlobalHydra
 from test_dataset import build_killed_after
 from test_networks import perfect_outputs
 from test_perception_training import TINY_NETWORK
 
 import hiprl  # noqa: F401  (MUJOCO_GL)
 from hiprl.artifacts import CheckpointError, save_checkpoint
-from hiprl.config import register_configs
 from hiprl.errors import ConfigError
 from hiprl.ontology import EQA, IQUAD, IQUAD_CLASSES
 from hiprl.perception import GroundTruthDetector, dataset, learned
@@ -36,7 +33,6 @@ from hiprl.perception.learned import WEIGHTS_FORMAT, LearnedDetector
 from hiprl.perception.networks import PerceptionNetwork, PerceptionNetworkConfig
 from hiprl.perception.scenes import HOUSES
 from hiprl.perception.training import PerceptionTrainingConfig, train_perception
-from hiprl.resources import CONF_DIR
 from hiprl.runner.app import check_command_line
 from hiprl.runner.build import build, build_simulator
 from hiprl.sim.house import HouseSimulator
@@ -209,26 +205,16 @@ def test_weights_for_another_vocabulary_fail_in_one_line_naming_the_commands(tmp
         assert TRAIN_COMMAND in text and str(learned.SHIPPED_WEIGHTS[vocabulary.name]) in text
 
 
-def composed(*overrides: str):
-    register_configs()
-    GlobalHydra.instance().clear()
-    try:
-        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-            return compose(config_name="config", overrides=list(overrides))
-    finally:
-        GlobalHydra.instance().clear()
-
-
 @pytest.mark.parametrize("choice", ["learned", "learned_masks", "learned_depth"])
-def test_the_config_gives_the_detector_the_simulators_vocabulary(choice, tmp_path):
+def test_the_config_gives_the_detector_the_simulators_vocabulary(choice, tmp_path, compose_app):
     check_command_line(["task=eqa", f"perception={choice}"])
     for task, vocabulary in (("iqa", IQUAD), ("eqa", EQA)):
-        node = composed(f"task={task}", f"perception={choice}").perception
+        node = compose_app(f"task={task}", f"perception={choice}").perception
         learned_node = node.depth_estimator if choice == "learned_depth" else node
         assert build(learned_node.vocabulary) is vocabulary
     weights = tiny_weights(tmp_path / "kitchen.pt", IQUAD_CLASSES)
     with pytest.raises(CheckpointError, match="trained for IQUAD's 21 classes, not EQA's 31 classes"):
-        build(composed("task=eqa", "perception=learned", f"perception.checkpoint={weights}").perception)
+        build(compose_app("task=eqa", "perception=learned", f"perception.checkpoint={weights}").perception)
 
 
 @pytest.fixture(scope="module")
@@ -268,8 +254,8 @@ def looking_view(house: str):
     return sim, sim.reset(0, pose, modalities=("rgb", "depth", "segmentation"))
 
 
-def test_a_network_trained_on_house_frames_detects_eqa_classes_in_a_house(house_weights):
-    node = composed("task=eqa", "perception=learned", f"perception.checkpoint={house_weights}",
+def test_a_network_trained_on_house_frames_detects_eqa_classes_in_a_house(house_weights, compose_app):
+    node = compose_app("task=eqa", "perception=learned", f"perception.checkpoint={house_weights}",
                     f"simulator.width={SIZE}", f"simulator.height={SIZE}").perception
     detector = build(node, min_score=0.0, centre_threshold=-1e9, min_pixels=1)  # every group the network makes
     assert isinstance(detector, LearnedDetector) and detector.classes == EQA_LABELS

@@ -11,12 +11,8 @@ from __future__ import annotations
 from collections import Counter
 
 import pytest
-from hydra import compose, initialize_config_dir
-from hydra.core.global_hydra import GlobalHydra
 
-from hiprl.config import register_configs
 from hiprl.learning.agents import LanguageOnlyAgent
-from hiprl.resources import CONF_DIR
 from hiprl.runner.build import build
 from hiprl.runner.evaluate import EpisodeWorker, one_torch_thread
 from hiprl.tasks import eqa
@@ -120,21 +116,11 @@ def test_the_same_question_in_different_houses_gets_the_same_answer(training_ans
     assert guess in truths  # right in one of these houses, so wrong in the others
 
 
-def composed(*overrides: str):
-    register_configs()
-    GlobalHydra.instance().clear()
-    try:
-        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-            return compose(config_name="config", overrides=list(overrides))
-    finally:
-        GlobalHydra.instance().clear()
-
-
 @pytest.mark.slow
-def test_an_evaluation_of_language_only_on_eqa_records_its_answers(training_answers):
+def test_an_evaluation_of_language_only_on_eqa_records_its_answers(training_answers, compose_app):
     """What `python -m hiprl task=eqa controller=language_only` writes for each episode to
     episodes.jsonl (the rows of its EpisodeWorker), here in this process."""
-    cfg = composed("task=eqa", "controller=language_only", "eval.episodes=3")
+    cfg = compose_app("task=eqa", "controller=language_only", "eval.episodes=3")
     episodes = build(cfg.task).episodes(cfg.split, count=cfg.eval.episodes, seed=cfg.seed)
     worker = EpisodeWorker(cfg)
     try:
