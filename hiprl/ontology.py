@@ -36,7 +36,6 @@ SMALL_OBJECT_CLASSES: tuple[str, ...] = (
 )
 
 
-
 def is_receptacle_class(object_class: str) -> bool:
     """Whether a class is a receptacle (or, in EQA's houses, other furniture): anything that is
     not one of the small objects an agent picks up."""
