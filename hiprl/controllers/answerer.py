@@ -11,10 +11,13 @@ one), then one the agent looked at, then the first seen:
   pixels (hiprl.perception.colour), from the view that showed the most of it;
 - relate ("what is next to the sofa?"): the class of the known piece of furniture
   whose box comes nearest the subject's on the floor plane;
-- location: the room type most probable given the classes of the furniture known
-  within ROOM_RADIUS of the subject, by the houses' furniture statistics (each room
-  type's chance of holding each class, hiprl.sim.house_layout.ROOM_FURNITURE), with
-  every room type equally likely beforehand.
+- location: the room type most probable given the classes of the furniture known in the
+  subject's room, by the houses' furniture statistics (each room type's chance of holding
+  each class, hiprl.sim.house_layout.ROOM_FURNITURE), with every room type equally likely
+  beforehand. The subject's room is its region of the map (hiprl.knowledge.rooms: free
+  cells split at the known doorways): the furniture of that region, and the furniture within
+  ROOM_RADIUS of the subject whose own region is unknown; a subject with no region of its
+  own, the furniture within ROOM_RADIUS.
 No subject known, or nothing to read: no answer (None), which is wrong.
 """
 
@@ -25,7 +28,7 @@ from functools import cache
 
 import numpy as np
 
-from hiprl.knowledge import Goal, KnowledgeView, KnownReceptacle
+from hiprl.knowledge import Goal, KnowledgeView, KnownReceptacle, RoomRegions
 from hiprl.ontology import DOORWAY
 from hiprl.perception.colour import ColourNamer
 from hiprl.sim.house_layout import ROOM_FURNITURE, ROOM_TYPES
@@ -56,9 +59,10 @@ def eqa_answer(view: KnowledgeView, goal: Goal) -> str | None:
     candidates = [k for k in furniture if k.receptacle_class == goal.object_class]
     if not candidates:
         return None
+    regions = room_regions(view)
 
     def preference(known: KnownReceptacle) -> tuple[bool, bool]:
-        in_named_room = goal.room is None or room_of(known, furniture) == goal.room
+        in_named_room = goal.room is None or room_of(known, furniture, regions) == goal.room
         return not in_named_room, not known.status.checked
 
     subject = min(candidates, key=preference)  # ties: the first seen
@@ -70,15 +74,27 @@ def eqa_answer(view: KnowledgeView, goal: Goal) -> str | None:
         nearest = min(others, key=lambda k: _floor_gap(subject, k), default=None)
         return None if nearest is None else nearest.receptacle_class
     if goal.asks == "location":
-        return room_of(subject, furniture)
+        return room_of(subject, furniture, regions)
     raise ValueError(f"unknown EQA question type {goal.asks!r}")
 
 
-def room_of(known: KnownReceptacle, furniture: list[KnownReceptacle]) -> str:
-    """The room type a piece of furniture most likely stands in, from the known furniture around it."""
-    around = [k.receptacle_class for k in furniture
-              if k.record_id != known.record_id and _floor_gap(known, k) <= ROOM_RADIUS]
-    return most_likely_room(known.receptacle_class, around)
+def room_regions(view: KnowledgeView) -> RoomRegions:
+    """The map's room regions, split at the doorways known so far."""
+    return RoomRegions(view.space, [k for k in view.receptacles() if k.receptacle_class == DOORWAY])
+
+
+def room_of(known: KnownReceptacle, furniture: list[KnownReceptacle], regions: RoomRegions) -> str:
+    """The room type a piece of furniture most likely stands in, from the known furniture of its
+    room (see the module's docstring for which furniture that is)."""
+    region = regions.region_of(known)
+
+    def roommate(other: KnownReceptacle) -> bool:
+        if other.record_id == known.record_id:
+            return False
+        other_region = regions.region_of(other) if region else 0
+        return other_region == region if other_region else _floor_gap(known, other) <= ROOM_RADIUS
+
+    return most_likely_room(known.receptacle_class, [k.receptacle_class for k in furniture if roommate(k)])
 
 
 def most_likely_room(subject_class: str, nearby_classes: list[str]) -> str:

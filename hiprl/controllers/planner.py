@@ -41,7 +41,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from hiprl.controllers.acting import Actor, BudgetExhausted
-from hiprl.controllers.answerer import room_of
+from hiprl.controllers.answerer import room_of, room_regions
 from hiprl.controllers.navigator import Navigator
 from hiprl.controllers.observer import Observer
 from hiprl.controllers.search import UNREACHABLE
@@ -261,14 +261,14 @@ class PlannerController:
                          and k.receptacle_class != goal.receptacle_class)
 
     def _subject_elsewhere(self, known: KnownReceptacle) -> bool:
-        """Whether a record of an EQA question's subject class stands, by the furniture around it,
-        in a room of another type than the question names ("the sofa in the bedroom"): it is not
-        the subject, so planning leaves it out and the search goes on."""
+        """Whether a record of an EQA question's subject class stands, by the furniture of its room
+        (`answerer.room_of`), in a room of another type than the question names ("the sofa in the
+        bedroom"): it is not the subject, so planning leaves it out and the search goes on."""
         goal = self.view.goal
         if goal.template != "eqa" or goal.room is None or known.receptacle_class != goal.object_class:
             return False
         furniture = [k for k in self.view.receptacles() if k.receptacle_class != DOORWAY]
-        return room_of(known, furniture) != goal.room
+        return room_of(known, furniture, room_regions(self.view)) != goal.room
 
     def _done_before_acting(self, known: KnownObject) -> bool:
         """Whether a VSP belief says the task was done before the agent did it: an object of the

@@ -11,6 +11,7 @@ from hiprl.knowledge.records import (
     ReceptacleRecord,
     ReceptacleStatus,
 )
+from hiprl.knowledge.rooms import RoomRegions, doorway_cells
 from hiprl.knowledge.state import (
     DetectionsWriter,
     GoalWriter,
@@ -41,9 +42,11 @@ __all__ = [
     "ObjectRecord",
     "ReceptacleRecord",
     "ReceptacleStatus",
+    "RoomRegions",
     "Section",
     "SectionClaimed",
     "SpaceView",
     "SpaceWriter",
+    "doorway_cells",
     "object_map",
 ]

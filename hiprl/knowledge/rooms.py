@@ -1,0 +1,51 @@
+"""Rooms as regions of the free-space map: free cells that connect without passing a doorway.
+
+A house's rooms meet only at doorways, so once the cells in every known
+doorway's opening are cut out of the map's free cells, each connected piece
+of what is left lies in one room (a room the agent has mapped in parts can be
+several pieces; two rooms whose doorway was never recognised, one). A piece of
+furniture stands in the region of the cell it is looked at or reached from
+(its record's `interaction_pose`): that cell is on the furniture's own side of
+any wall, where its nearest free cells may be across one. Furniture with no such
+pose, or with its pose on a cell the map does not know as free, has no region.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+import numpy as np
+from scipy.ndimage import label
+
+from hiprl.knowledge.grid import FREE
+from hiprl.knowledge.records import Box3D, KnownReceptacle
+from hiprl.knowledge.state import SpaceView
+from hiprl.sim.types import GRID_SIZE
+
+
+def doorway_cells(space: SpaceView, box: Box3D) -> np.ndarray:
+    """(nx, nz) bool: the cells whose centres lie within half a cell of a doorway box's footprint
+    (the cells in its opening)."""
+    xs, zs = space.frame.cell_centres()
+    margin = GRID_SIZE / 2
+    return ((xs >= box.min[0] - margin) & (xs <= box.max[0] + margin)
+            & (zs >= box.min[2] - margin) & (zs <= box.max[2] + margin))
+
+
+class RoomRegions:
+    """The map's room regions (`labels`: (nx, nz) int, 0 where a cell is in none), from the
+    free cells of `space` with the openings of `doorways` cut out."""
+
+    def __init__(self, space: SpaceView, doorways: Iterable[KnownReceptacle]):
+        passable = space.cells == FREE
+        for doorway in doorways:
+            passable &= ~doorway_cells(space, doorway.record.box)
+        self.frame = space.frame
+        self.labels, self.count = label(passable)  # 4-connected: a diagonal step crosses no wall corner
+
+    def region_of(self, known: KnownReceptacle) -> int:
+        """The region of the cell the record is looked at from; 0 where that is unknown."""
+        pose = known.record.interaction_pose
+        if pose is None or not self.frame.contains(pose.cell):
+            return 0
+        return int(self.labels[self.frame.index(pose.cell)])
