@@ -11,14 +11,11 @@ import warnings
 from pathlib import Path
 
 import pytest
-from hydra import compose, initialize_config_dir
-from hydra.core.global_hydra import GlobalHydra
 from hydra.errors import HydraException
 from hydra.utils import instantiate
 from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
-from hiprl.config import register_configs
 from hiprl.errors import ConfigError
 from hiprl.resources import CONF_DIR
 from hiprl.runner import launchers
@@ -87,21 +84,18 @@ def test_the_app_reports_a_missing_extra_in_one_line() -> None:
     assert "pip install 'hiprl[joblib]'" in lines[0]
 
 
-def compose_launcher(*overrides: str) -> DictConfig:
-    # pytest drops the warning filters a module installed while being collected; importing
-    # launchers again installs its filter for this test, as `import hiprl.runner.app` does for a run.
-    importlib.reload(launchers)
-    register_configs()
-    GlobalHydra.instance().clear()
-    try:
-        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-            return compose(config_name="config", overrides=list(overrides), return_hydra_config=True)
-    finally:
-        GlobalHydra.instance().clear()
+@pytest.fixture
+def compose_launcher(compose_app):
+    def compose(*overrides: str) -> DictConfig:
+        # pytest drops the warning filters a module installed while being collected; importing
+        # launchers again installs its filter for this test, as `import hiprl.runner.app` does for a run.
+        importlib.reload(launchers)
+        return compose_app(*overrides, hydra_config=True)
+    return compose
 
 
 @pytest.mark.parametrize("name", sorted(SHIPPED))
-def test_the_choice_is_our_config_under_the_plugins_schema(name: str) -> None:
+def test_the_choice_is_our_config_under_the_plugins_schema(name: str, compose_launcher) -> None:
     module, schema, _ = SHIPPED[name]
     schema_class = getattr(pytest.importorskip(module), schema)
     with warnings.catch_warnings(record=True) as caught:
@@ -121,7 +115,7 @@ def test_the_choice_is_our_config_under_the_plugins_schema(name: str) -> None:
         compose_launcher(f"hydra/launcher={name}", "hydra.launcher.no_such_key=1")
 
 
-def test_a_mistyped_launcher_value_fails_while_composing() -> None:
+def test_a_mistyped_launcher_value_fails_while_composing(compose_launcher) -> None:
     pytest.importorskip("hydra_plugins.hydra_submitit_launcher")
     assert compose_launcher("hydra/launcher=submitit_local", "hydra.launcher.timeout_min=5").hydra.launcher.timeout_min == 5
     with pytest.raises((HydraException, OmegaConfBaseException)):
@@ -136,7 +130,7 @@ RESERVED_CORES = {
 
 
 @pytest.mark.parametrize("name", sorted(RESERVED_CORES))
-def test_cluster_launchers_reserve_a_core_per_eval_worker(name: str) -> None:
+def test_cluster_launchers_reserve_a_core_per_eval_worker(name: str, compose_launcher) -> None:
     pytest.importorskip(SHIPPED[name][0])
     launcher = instantiate(compose_launcher(f"hydra/launcher={name}", "eval.workers=3").hydra.launcher)
     assert RESERVED_CORES[name](launcher) == 3

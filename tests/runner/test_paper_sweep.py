@@ -9,11 +9,8 @@ import sys
 from pathlib import Path
 
 import pytest
-from hydra import compose, initialize_config_dir
-from hydra.core.global_hydra import GlobalHydra
 from omegaconf import OmegaConf
 
-from hiprl.config import register_configs
 from hiprl.errors import HiprlError
 from hiprl.resources import CONF_DIR
 from hiprl.runner.app import check_command_line
@@ -32,17 +29,12 @@ def swept_jobs(experiment: str = "paper") -> list[str]:
     return [job.strip() for job in cfg.hydra.sweeper.params["+experiment/paper_jobs"].split(",")]
 
 
-def compose_job(job: str, experiment: str = "paper"):
+@pytest.fixture
+def compose_job(compose_app):
     """A job as the sweep composes it: the swept job first, then the command line's experiment."""
-    register_configs()
-    GlobalHydra.instance().clear()
-    try:
-        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-            return compose(config_name="config", overrides=[f"+experiment/paper_jobs={job}",
-                                                            f"+experiment={experiment}"],
-                           return_hydra_config=True)
-    finally:
-        GlobalHydra.instance().clear()
+    def compose(job: str, experiment: str = "paper"):
+        return compose_app(f"+experiment/paper_jobs={job}", f"+experiment={experiment}", hydra_config=True)
+    return compose
 
 
 def test_the_sweep_lists_every_job_once_each_reference_before_its_users() -> None:
@@ -57,7 +49,7 @@ def test_the_sweep_lists_every_job_once_each_reference_before_its_users() -> Non
 
 
 @pytest.mark.parametrize("job", swept_jobs())
-def test_every_job_composes_validates_and_is_what_its_name_says(job: str) -> None:
+def test_every_job_composes_validates_and_is_what_its_name_says(job: str, compose_job) -> None:
     cfg = compose_job(job)
     choices = cfg.hydra.runtime.choices
     task, name = job.split("/")
@@ -78,7 +70,7 @@ def test_every_job_composes_validates_and_is_what_its_name_says(job: str) -> Non
     validate_config(cfg)
 
 
-def test_the_quick_option_runs_three_episodes_a_job_in_its_own_directory() -> None:
+def test_the_quick_option_runs_three_episodes_a_job_in_its_own_directory(compose_job) -> None:
     cfg = compose_job("vsp/seen_hiprl_gt_det", "paper_quick")
     params = cfg.hydra.sweeper.params
     # A sweep parameter, so that it wins over the jobs' own counts, and a command line's wins over it.
@@ -87,7 +79,7 @@ def test_the_quick_option_runs_three_episodes_a_job_in_its_own_directory() -> No
     assert cfg.hydra.runtime.choices.task == "vsp" and split_of(cfg) == "seen"
 
 
-def test_a_job_reuses_its_test_sets_reference_job(tmp_path: Path) -> None:
+def test_a_job_reuses_its_test_sets_reference_job(tmp_path: Path, compose_job) -> None:
     cfg = compose_job("iqa/seen_hiprl_learned")
     choices = cfg.hydra.runtime.choices
     assert sibling_reference(choices, tmp_path, cfg) == tmp_path / "iqa" / "seen_reference"
