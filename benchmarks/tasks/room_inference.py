@@ -3,7 +3,7 @@
     python benchmarks/tasks/room_inference.py --out benchmarks/tasks/room_inference.md
 
 For every house of a split, the knowledge an agent would have once it had seen everything: the
-true free-space grid (`navigation=gt`'s) and a record of every piece of furniture and every
+true free-space grid (`navigation=gt`'s), every cell seen, and a record of every piece of furniture and every
 doorway with its layout box and the pose it is looked at from (as GT detections give them).
 Each piece of furniture's room type is then inferred (`hiprl.controllers.answerer.room_of`)
 two ways: from the furniture within ROOM_RADIUS of it (no map: every region unknown), and from
@@ -16,6 +16,8 @@ from __future__ import annotations
 import argparse
 from collections import Counter
 from pathlib import Path
+
+import numpy as np
 
 from hiprl.controllers.answerer import ROOM_RADIUS, room_of, room_regions
 from hiprl.knowledge import Box3D, GridFrame, KnowledgeState
@@ -34,7 +36,9 @@ def house_scores(index: int, split: str) -> Counter:
         knowledge = KnowledgeState(GridFrame.around(layout.floor, margin=GRID_MARGIN))
         view = knowledge.view
         if mapped:
-            knowledge.claim_space().set_cells(view.space.frame.grid_of_cells(layout.floor))
+            space = knowledge.claim_space()
+            space.set_cells(view.space.frame.grid_of_cells(layout.floor))
+            space.mark_seen(np.ones(view.space.frame.shape, dtype=bool))
         detections = knowledge.claim_detections()
         for spec in layout.receptacles:
             detections.add_receptacle(spec.iquad_type, Box3D.from_centre(spec.center, spec.size), 1.0,

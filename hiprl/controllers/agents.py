@@ -90,6 +90,7 @@ class EpisodeControllers:
                                  merge_overlap=merge_overlap, min_views=min_views,
                                  interaction_poses={r.object_id: r.opening_pose for r in layout.receptacles})
         if receptacles_known:
+            self.navigator.reveal()
             for spec in layout.receptacles:
                 fusion.writer.add_receptacle(spec.iquad_type, Box3D.from_centre(spec.center, spec.size), 1.0,
                                              spec.object_id, spec.openable, spec.opening_pose)

@@ -14,7 +14,7 @@ one), then one the agent looked at, then the first seen:
 - location: the room type most probable given the classes of the furniture known in the
   subject's room, by the houses' furniture statistics (each room type's chance of holding
   each class, hiprl.sim.house_layout.ROOM_FURNITURE), with every room type equally likely
-  beforehand. The subject's room is its region of the map (hiprl.knowledge.rooms: free
+  beforehand. The subject's room is its region of the map (hiprl.knowledge.rooms: observed free
   cells split at the known doorways): the furniture of that region, and the furniture within
   ROOM_RADIUS of the subject whose own region is unknown; a subject with no region of its
   own, the furniture within ROOM_RADIUS.

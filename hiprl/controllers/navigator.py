@@ -97,6 +97,11 @@ class Navigator:
     def frame(self):
         return self.view.space.frame
 
+    def reveal(self) -> None:
+        """Count every cell as seen: for an agent given the whole house from the start (the
+        planner with global information), whose knowledge is not what its camera showed."""
+        self.writer.mark_seen(np.ones(self.frame.shape, dtype=bool))
+
     def state_of(self, pose: AgentPose) -> State:
         a, b = self.frame.index(pose.cell)
         return a, b, heading_of(pose.rotation)

@@ -1,9 +1,12 @@
-"""Rooms as regions of the free-space map: free cells that connect without passing a doorway.
+"""Rooms as regions of the free-space map: observed free cells that connect without passing a doorway.
 
 A house's rooms meet only at doorways, so once the cells in every known
-doorway's opening are cut out of the map's free cells, each connected piece
-of what is left lies in one room (a room the agent has mapped in parts can be
-several pieces; two rooms whose doorway was never recognised, one). A piece of
+doorway's opening are cut out of the free cells, each connected piece of what
+is left lies in one room (a room the agent has seen in parts can be several
+pieces). Only free cells the agent has observed (seen, or stood on) count: a
+doorway is recognised when it is seen, so two rooms join only through floor
+seen through a doorway that was seen too. A map given whole (`navigation=gt`)
+would otherwise join the rooms of every doorway not yet recognised. A piece of
 furniture stands in the region of the cell it is looked at or reached from
 (its record's `interaction_pose`): that cell is on the furniture's own side of
 any wall, where its nearest free cells may be across one. Furniture with no such
@@ -34,10 +37,14 @@ def doorway_cells(space: SpaceView, box: Box3D) -> np.ndarray:
 
 class RoomRegions:
     """The map's room regions (`labels`: (nx, nz) int, 0 where a cell is in none), from the
-    free cells of `space` with the openings of `doorways` cut out."""
+    observed free cells of `space` with the openings of `doorways` cut out."""
 
     def __init__(self, space: SpaceView, doorways: Iterable[KnownReceptacle]):
-        passable = space.cells == FREE
+        observed = space.seen.copy()
+        for pose in space.visited:
+            if space.frame.contains(pose.cell):
+                observed[space.frame.index(pose.cell)] = True
+        passable = (space.cells == FREE) & observed
         for doorway in doorways:
             passable &= ~doorway_cells(space, doorway.record.box)
         self.frame = space.frame

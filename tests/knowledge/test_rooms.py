@@ -10,10 +10,14 @@ from hiprl.sim.house_layout import generate_house
 from hiprl.sim.types import AgentPose
 
 
-def fully_known(layout, doorways: bool = True):
+def fully_known(layout, doorways: bool = True, seen: bool = True):
     """Knowledge of a house once everything is seen: the true grid, every landmark with its pose."""
     knowledge = KnowledgeState(GridFrame.around(layout.floor))
-    knowledge.claim_space().set_cells(knowledge.view.space.frame.grid_of_cells(layout.floor))
+    frame = knowledge.view.space.frame
+    space = knowledge.claim_space()
+    space.set_cells(frame.grid_of_cells(layout.floor))
+    if seen:
+        space.mark_seen(np.ones(frame.shape, dtype=bool))
     detections = knowledge.claim_detections()
     for spec in layout.receptacles:
         if doorways or spec.iquad_type != DOORWAY:
@@ -44,6 +48,13 @@ def test_without_doorways_the_rooms_run_together():
     assert room_regions(fully_known(layout, doorways=False)).count == 1
 
 
+def test_only_observed_floor_makes_regions():
+    """A map given whole (navigation=gt) but not yet seen joins no rooms: its cells are in no region
+    until seen or stood on, so a doorway not yet recognised cannot run two rooms together."""
+    layout = generate_house(0, "unseen")
+    assert room_regions(fully_known(layout, doorways=False, seen=False)).count == 0
+
+
 def test_a_record_with_no_pose_or_an_unmapped_one_has_no_region():
     knowledge = KnowledgeState(GridFrame.around(np.array([[0.0, 0.0], [2.0, 2.0]])))
     detections = knowledge.claim_detections()
@@ -62,7 +73,9 @@ def two_rooms_and_a_wall():
     xs, zs = frame.cell_centres()
     cells = np.where((xs >= 0) & (xs <= 4.0) & (zs >= 0) & (zs <= 8.0), FREE, OCCUPIED).astype(np.int8)
     cells[np.isclose(xs, 2.0) & ~np.isclose(zs, 2.0)] = OCCUPIED
-    knowledge.claim_space().set_cells(cells)
+    space = knowledge.claim_space()
+    space.set_cells(cells)
+    space.mark_seen(np.ones(frame.shape, dtype=bool))
     detections = knowledge.claim_detections()
 
     def add(cls, x, z, pose_x):
