@@ -60,9 +60,12 @@ class PerceptionNetworkConfig:
     stage_widths: tuple[int, ...] = (32, 48, 96, 128)  # encoder stages, each halving the resolution
     stage_blocks: tuple[int, ...] = (1, 2, 2, 2)  # residual blocks per stage
     decoder_widths: tuple[int, ...] = (64, 48, 32)  # up-projections, coarsest first; the last at 1/2 resolution
+    # 3x3 residual blocks at full resolution in the segmentation decoder's head, before its
+    # outputs: they see the one-pixel seams between touching doors that the half-resolution
+    # decoder blurs (0: the head is 1x1 convolutions only).
+    segmentation_head_blocks: int = 0
     initial_depth: float = 2.0  # metres: the depth output starts here (a typical distance in a kitchen)
     offset_unit: float = 8.0  # pixels per unit of the raw offset output: targets span tens of pixels
-
 
     def __post_init__(self) -> None:
         widths = {"stem_width": [self.stem_width], "stage_widths": self.stage_widths,
@@ -70,6 +73,9 @@ class PerceptionNetworkConfig:
         for name, values in widths.items():
             if not values or any(not isinstance(v, int) or v < 1 for v in values):
                 raise ConfigError(f"network.{name}={list(values)}: expected positive integers")
+        if not isinstance(self.segmentation_head_blocks, int) or self.segmentation_head_blocks < 0:
+            raise ConfigError(f"network.segmentation_head_blocks={self.segmentation_head_blocks!r}: "
+                              "expected a whole number, 0 or more")
         if self.classes is not None and (not isinstance(self.classes, int) or self.classes < 2):
             raise ConfigError(f"network.classes={self.classes!r}: needs background and at least one class")
         if len(self.stage_blocks) != len(self.stage_widths):
@@ -135,31 +141,33 @@ class UpProjection(nn.Module):
 
 
 class FullResolutionHead(nn.Module):
-    """Half-resolution decoder features upsampled and mixed with the stem's, then 1x1 to the outputs.
+    """Half-resolution decoder features upsampled and mixed with the stem's, then `blocks` 3x3
+    residual blocks at full resolution (none by default) and a 1x1 convolution to the outputs.
 
     Both projections are 1x1, so the decoder's runs before the (linear,
-    per-channel) bilinear upsampling: the head costs two 1x1 convolutions at
-    full resolution.
+    per-channel) bilinear upsampling: without blocks the head costs two 1x1
+    convolutions at full resolution.
     """
 
-    def __init__(self, in_channels: int, stem_channels: int, outputs: int):
+    def __init__(self, in_channels: int, stem_channels: int, outputs: int, blocks: int = 0):
         super().__init__()
         self.decoder = _conv_bn(in_channels, stem_channels, 1)
         self.stem = _conv_bn(stem_channels, stem_channels, 1)
+        self.blocks = nn.Sequential(*(ResidualBlock(stem_channels, stem_channels) for _ in range(blocks)))
         self.out = nn.Conv2d(stem_channels, outputs, 1)
 
     def forward(self, x: torch.Tensor, stem: torch.Tensor) -> torch.Tensor:
         decoded = F.interpolate(self.decoder(x), size=stem.shape[-2:], mode="bilinear", align_corners=False)
-        return self.out(F.relu(decoded + self.stem(stem)))
+        return self.out(self.blocks(F.relu(decoded + self.stem(stem))))
 
 
 class Decoder(nn.Module):
-    def __init__(self, config: PerceptionNetworkConfig, outputs: int):
+    def __init__(self, config: PerceptionNetworkConfig, outputs: int, head_blocks: int = 0):
         super().__init__()
         widths = (config.stage_widths[-1],) + config.decoder_widths
         skips = config.stage_widths[-2::-1]
         self.ups = nn.ModuleList(UpProjection(widths[i], skips[i], widths[i + 1]) for i in range(len(skips)))
-        self.head = FullResolutionHead(widths[-1], config.stem_width, outputs)
+        self.head = FullResolutionHead(widths[-1], config.stem_width, outputs, head_blocks)
 
     def forward(self, features: list[torch.Tensor]) -> torch.Tensor:
         """`features`: the stem's, then each stage's, finest first."""
@@ -201,7 +209,7 @@ class PerceptionNetwork(nn.Module):
                                         *(ResidualBlock(stage_width, stage_width) for _ in range(blocks - 1))))
             width = stage_width
         self.stages = nn.ModuleList(stages)
-        self.segmentation = Decoder(config, config.classes + 3)
+        self.segmentation = Decoder(config, config.classes + 3, config.segmentation_head_blocks)
         self.depth = Decoder(config, 1)
         nn.init.zeros_(self.depth.head.out.weight)
         nn.init.constant_(self.depth.head.out.bias, float(np.log(config.initial_depth)))

@@ -3,6 +3,8 @@ inverse of the instance targets, splitting touching objects of one class at thei
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 import torch
@@ -108,11 +110,13 @@ def test_flipped_targets_are_the_targets_of_the_flipped_frame():
     torch.testing.assert_close(flipped_offsets, offsets.flip(-1) * torch.tensor([1.0, -1.0])[:, None, None])
 
 
-def test_inference_is_deterministic_and_fusion_keeps_the_outputs():
+@pytest.mark.parametrize("head_blocks", [0, 2])
+def test_inference_is_deterministic_and_fusion_keeps_the_outputs(head_blocks):
+    config = dataclasses.replace(TINY, segmentation_head_blocks=head_blocks)
     torch.manual_seed(3)
-    first = PerceptionNetwork(TINY)
+    first = PerceptionNetwork(config)
     torch.manual_seed(3)
-    second = PerceptionNetwork(TINY)
+    second = PerceptionNetwork(config)
     for module in first.modules():  # batch norm statistics as after training, not the identity
         if isinstance(module, torch.nn.BatchNorm2d):
             module.running_mean.uniform_(-0.5, 0.5)
@@ -139,6 +143,7 @@ def test_inference_is_deterministic_and_fusion_keeps_the_outputs():
     ({"decoder_widths": (16,)}, "decoder_widths needs 3 entries"),
     ({"classes": 1}, "network.classes=1"),
     ({"initial_depth": 0.0}, "network.initial_depth=0.0: must be positive"),
+    ({"segmentation_head_blocks": -1}, "network.segmentation_head_blocks=-1: expected a whole number"),
 ])
 def test_bad_network_configs_fail_in_one_line(values, message):
     with pytest.raises(ConfigError, match=message) as error:
@@ -148,3 +153,12 @@ def test_bad_network_configs_fail_in_one_line(values, message):
 
 def test_the_config_round_trips_through_a_plain_dict():
     assert PerceptionNetworkConfig.from_dict(TINY.to_dict()) == TINY
+
+
+def test_weights_saved_before_head_blocks_existed_still_load():
+    """A checkpoint's network config without `segmentation_head_blocks` (the shipped weights')
+    builds the network it was saved from, and its state dict loads into it exactly."""
+    saved = TINY.to_dict()
+    del saved["segmentation_head_blocks"]
+    network = PerceptionNetwork(PerceptionNetworkConfig.from_dict(saved))
+    network.load_state_dict(PerceptionNetwork(TINY).state_dict(), strict=True)
