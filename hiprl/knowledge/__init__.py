@@ -11,7 +11,7 @@ from hiprl.knowledge.records import (
     ReceptacleRecord,
     ReceptacleStatus,
 )
-from hiprl.knowledge.rooms import RoomRegions, doorway_cells
+from hiprl.knowledge.rooms import RoomRegions
 from hiprl.knowledge.state import (
     DetectionsWriter,
     GoalWriter,
@@ -47,6 +47,5 @@ __all__ = [
     "SectionClaimed",
     "SpaceView",
     "SpaceWriter",
-    "doorway_cells",
     "object_map",
 ]
