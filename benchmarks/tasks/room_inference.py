@@ -19,8 +19,9 @@ from pathlib import Path
 
 import numpy as np
 
+from hiprl.controllers.agents import give_receptacles
 from hiprl.controllers.answerer import ROOM_RADIUS, room_of, room_regions
-from hiprl.knowledge import Box3D, GridFrame, KnowledgeState
+from hiprl.knowledge import GridFrame, KnowledgeState
 from hiprl.ontology import DOORWAY
 from hiprl.sim.house_layout import HOUSE_SPLITS, generate_house
 
@@ -39,10 +40,7 @@ def house_scores(index: int, split: str) -> Counter:
             space = knowledge.claim_space()
             space.set_cells(view.space.frame.grid_of_cells(layout.floor))
             space.mark_seen(np.ones(view.space.frame.shape, dtype=bool))
-        detections = knowledge.claim_detections()
-        for spec in layout.receptacles:
-            detections.add_receptacle(spec.iquad_type, Box3D.from_centre(spec.center, spec.size), 1.0,
-                                      spec.object_id, spec.openable, spec.opening_pose)
+        give_receptacles(knowledge.claim_detections(), layout.receptacles)
         furniture = [k for k in view.receptacles() if k.receptacle_class != DOORWAY]
         regions = room_regions(view)
         rule = "regions" if mapped else "radius"

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import random
 import time
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -28,9 +29,10 @@ from hiprl.controllers.navigator import NavigationConfig, Navigator
 from hiprl.controllers.observer import Observer
 from hiprl.controllers.planner import PlannerController, PlannerResult
 from hiprl.controllers.scanner import SCAN_HORIZONS, scan_stops
-from hiprl.knowledge import Box3D, Goal, GridFrame, KnowledgeState, KnowledgeView
+from hiprl.knowledge import Box3D, DetectionsWriter, Goal, GridFrame, KnowledgeState, KnowledgeView
 from hiprl.perception import DetectionFusion, Detector, GroundTruthDetector, depth_estimator_of
 from hiprl.planning import DOMAIN_PATH, Planner, get_planner, load_domain
+from hiprl.sim.layout import ReceptacleSpec
 from hiprl.tasks.eqa import ANSWERS as EQA_ANSWERS
 
 DEFAULT_MAX_STEPS = 1000
@@ -62,6 +64,14 @@ def goal_of(episode: Any) -> Goal:
     raise ValueError(f"not an IQA, VSP or EQA episode: {episode!r}")
 
 
+def give_receptacles(writer: DetectionsWriter, receptacles: Iterable[ReceptacleSpec]) -> None:
+    """A record of each of a layout's receptacles, with its true box, id and pose: what the planner
+    with global information is given instead of detecting it."""
+    for spec in receptacles:
+        writer.add_receptacle(spec.iquad_type, Box3D.from_centre(spec.center, spec.size), 1.0,
+                              spec.object_id, spec.openable, spec.opening_pose)
+
+
 def _planner(planner: Planner | str) -> Planner:
     return get_planner(planner) if isinstance(planner, str) else planner
 
@@ -91,9 +101,7 @@ class EpisodeControllers:
                                  interaction_poses={r.object_id: r.opening_pose for r in layout.receptacles})
         if receptacles_known:
             self.navigator.reveal()
-            for spec in layout.receptacles:
-                fusion.writer.add_receptacle(spec.iquad_type, Box3D.from_centre(spec.center, spec.size), 1.0,
-                                             spec.object_id, spec.openable, spec.opening_pose)
+            give_receptacles(fusion.writer, layout.receptacles)
         # EQA's Answerer names colours: its looks carry RGB, for the records' colour features.
         colour_modalities = ("rgb",) if self.goal.template == "eqa" else ()
         self.observer = Observer(self.actor, detector, fusion, self.navigator, extra_modalities=colour_modalities)

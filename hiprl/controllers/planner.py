@@ -260,15 +260,20 @@ class PlannerController:
                          and not k.status.unreachable and can_contain(k.receptacle_class, goal.object_class)
                          and k.receptacle_class != goal.receptacle_class)
 
-    def _subject_elsewhere(self, known: KnownReceptacle) -> bool:
-        """Whether a record of an EQA question's subject class stands, by the furniture of its room
-        (`answerer.room_of`), in a room of another type than the question names ("the sofa in the
-        bedroom"): it is not the subject, so planning leaves it out and the search goes on."""
+    def _subjects_elsewhere(self) -> frozenset[str]:
+        """The records of an EQA question's subject class that stand, by the furniture of their
+        room (`answerer.room_of`), in a room of another type than the question names ("the sofa
+        in the bedroom"): they are not the subject, so planning leaves them out and the search
+        goes on."""
         goal = self.view.goal
-        if goal.template != "eqa" or goal.room is None or known.receptacle_class != goal.object_class:
-            return False
+        if goal.template != "eqa" or goal.room is None:
+            return frozenset()
         furniture = [k for k in self.view.receptacles() if k.receptacle_class != DOORWAY]
-        return room_of(known, furniture, room_regions(self.view)) != goal.room
+        candidates = [k for k in furniture if k.receptacle_class == goal.object_class]
+        if not candidates:
+            return frozenset()
+        regions = room_regions(self.view)
+        return frozenset(k.record_id for k in candidates if room_of(k, furniture, regions) != goal.room)
 
     def _done_before_acting(self, known: KnownObject) -> bool:
         """Whether a VSP belief says the task was done before the agent did it: an object of the
@@ -287,8 +292,9 @@ class PlannerController:
         with their containers. The plan is kept while these stay as they were."""
         searched = self._search_places()
         relevant_receptacle, relevant_object = self._relevant(searched)
+        elsewhere = self._subjects_elsewhere()
         return frozenset([k.record_id for k in self.view.receptacles()
-                          if relevant_receptacle(k) and not self._subject_elsewhere(k)]
+                          if relevant_receptacle(k) and k.record_id not in elsewhere]
                          + [(k.record_id, k.container) for k in self.view.objects() if relevant_object(k)]
                          + [("search", r) for r in searched])
 
@@ -298,8 +304,9 @@ class PlannerController:
         located: list[tuple[KnownReceptacle, tuple]] = []
         searched = self._search_places()
         relevant_receptacle, relevant_object = self._relevant(searched)
+        elsewhere = self._subjects_elsewhere()
         for known in self.view.receptacles():
-            if known.status.unreachable or not relevant_receptacle(known) or self._subject_elsewhere(known):
+            if known.status.unreachable or not relevant_receptacle(known) or known.record_id in elsewhere:
                 continue
             pose = self._receptacle_pose(known, here)
             if pose is None or not self.navigator.frame.contains(pose.cell):

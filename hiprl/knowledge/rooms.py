@@ -26,10 +26,9 @@ from hiprl.knowledge.state import SpaceView
 from hiprl.sim.types import GRID_SIZE
 
 
-def doorway_cells(space: SpaceView, box: Box3D) -> np.ndarray:
-    """(nx, nz) bool: the cells whose centres lie within half a cell of a doorway box's footprint
-    (the cells in its opening)."""
-    xs, zs = space.frame.cell_centres()
+def _doorway_cells(xs: np.ndarray, zs: np.ndarray, box: Box3D) -> np.ndarray:
+    """Of cells centred at (xs, zs), those whose centres lie within half a cell of a doorway box's
+    footprint (the cells in its opening)."""
     margin = GRID_SIZE / 2
     return ((xs >= box.min[0] - margin) & (xs <= box.max[0] + margin)
             & (zs >= box.min[2] - margin) & (zs <= box.max[2] + margin))
@@ -45,8 +44,9 @@ class RoomRegions:
             if space.frame.contains(pose.cell):
                 observed[space.frame.index(pose.cell)] = True
         passable = (space.cells == FREE) & observed
+        xs, zs = space.frame.cell_centres()
         for doorway in doorways:
-            passable &= ~doorway_cells(space, doorway.record.box)
+            passable &= ~_doorway_cells(xs, zs, doorway.record.box)
         self.frame = space.frame
         self.labels, self.count = label(passable)  # 4-connected: a diagonal step crosses no wall corner
 

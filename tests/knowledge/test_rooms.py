@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from hiprl.controllers.agents import give_receptacles
 from hiprl.controllers.answerer import room_of, room_regions
 from hiprl.knowledge import FREE, OCCUPIED, Box3D, GridFrame, KnowledgeState
 from hiprl.ontology import DOORWAY
@@ -18,11 +19,8 @@ def fully_known(layout, doorways: bool = True, seen: bool = True):
     space.set_cells(frame.grid_of_cells(layout.floor))
     if seen:
         space.mark_seen(np.ones(frame.shape, dtype=bool))
-    detections = knowledge.claim_detections()
-    for spec in layout.receptacles:
-        if doorways or spec.iquad_type != DOORWAY:
-            detections.add_receptacle(spec.iquad_type, Box3D.from_centre(spec.center, spec.size), 1.0,
-                                      spec.object_id, spec.openable, spec.opening_pose)
+    give_receptacles(knowledge.claim_detections(),
+                     [spec for spec in layout.receptacles if doorways or spec.iquad_type != DOORWAY])
     return knowledge.view
 
 
