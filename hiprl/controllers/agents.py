@@ -115,7 +115,8 @@ class EpisodeControllers:
         result = self.planner.run()
         self.trace.append({"controller": "planner", "status": result.status, "steps": result.steps,
                            "plans": result.plans, "actions": list(result.actions),
-                           "failures": list(result.failures), "message": result.message})
+                           "failures": list(result.failures), "destinations": [list(d) for d in result.destinations],
+                           "message": result.message})
         return result
 
     def outcome(self, status: str, started: float) -> EpisodeOutcome:

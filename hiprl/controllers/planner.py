@@ -106,6 +106,9 @@ class PlannerResult:
     message: str = ""
     actions: tuple[str, ...] = ()  # the plan actions executed, in PDDL
     failures: tuple[str, ...] = ()  # "action: reason" for each action that did not succeed
+    # for each executed action, the receptacle records a GotoLocation goes to (empty for the others,
+    # whose PDDL names their records): what a walk was for, which its location's name does not say
+    destinations: tuple[tuple[str, ...], ...] = ()
 
 
 @dataclass
@@ -488,12 +491,12 @@ class PlannerController:
 
     def run(self, max_steps: int | None = None) -> PlannerResult:
         """Plan, act and replan until the goal holds, is impossible, or steps run out."""
-        start, executed, failures = self.actor.steps, [], []
+        start, executed, failures, destinations = self.actor.steps, [], [], []
         plan: _Plan | None = None
 
         def done(status: str, message: str = "") -> PlannerResult:
             return PlannerResult(status, self.actor.steps - start, self.plans, message, tuple(executed),
-                                 tuple(failures))
+                                 tuple(failures), tuple(destinations))
 
         try:
             while True:
@@ -514,6 +517,8 @@ class PlannerController:
                     facts = self._facts()
                 action = plan.steps.pop(0)
                 executed.append(action.to_pddl())
+                destinations.append(tuple(plan.receptacles_at.get(action.end, []))
+                                    if isinstance(action, GotoLocation) else ())
                 succeeded = self._execute(action, plan)
                 if not succeeded:
                     failures.append(f"{executed[-1]}: {self._failure}")

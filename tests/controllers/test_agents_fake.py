@@ -144,3 +144,18 @@ def test_the_step_budget_ends_planner_only_while_it_turns():
                                navigation=NavigationConfig(mode="gt")).run_episode(sim, None, task)
     assert outcome.status == "budget_exhausted" and outcome.length == 3 == sim.steps
 
+
+
+def test_the_trace_names_the_receptacles_each_walk_was_for(mug_in_cabinet):
+    """A location's PDDL name is a pose; the trace says which records each GotoLocation went to,
+    so that a failed walk can be told apart by what it was for."""
+    _, _, outcomes = mug_in_cabinet
+    for name, outcome in outcomes.items():
+        for entry in (e for e in outcome.trace if e["controller"] == "planner"):
+            assert len(entry["destinations"]) == len(entry["actions"]), name
+            for action, following, destination in zip(entry["actions"], entry["actions"][1:] + [""],
+                                                       entry["destinations"]):
+                if not action.startswith("(gotolocation"):
+                    assert destination == [], name
+                elif following.startswith("(openobject"):  # a walk to open something was for it
+                    assert following.strip("()").split()[-1] in destination, name
