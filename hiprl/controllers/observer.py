@@ -41,7 +41,7 @@ class Observer:
         self.calls += 1
         with self.actor.timed("detection"):
             detections = self.detector.detect(observation, self.navigator.intrinsics)
-            result = self.fusion.integrate(detections)
+            result = self.fusion.integrate(detections, seen_from=self.actor.pose)
         self._view = (self.actor.steps, detections)
         with self.actor.timed("mapping"):
             self.navigator.observe(observation)

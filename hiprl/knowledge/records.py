@@ -88,7 +88,9 @@ class ReceptacleRecord:
     `interaction_pose` is where the agent stands to open it or reach into it (or, for EQA's
     furniture and doorways, to look at or through it). `colour` is the colour feature
     (hiprl.perception.colour) of its pixels in the view that showed the most of them,
-    `colour_pixels` of them; None where no view carried RGB.
+    `colour_pixels` of them; None where no view carried RGB. `seen_from` is the agent's
+    pose in the view that made it a record (None where it was given, not seen): the line
+    of sight from there places it in a room when no interaction pose does.
     """
 
     record_id: str
@@ -100,6 +102,7 @@ class ReceptacleRecord:
     interaction_pose: AgentPose | None
     colour: tuple[float, ...] | None = None
     colour_pixels: int = 0
+    seen_from: AgentPose | None = None
 
 
 @dataclass(frozen=True)

@@ -10,7 +10,11 @@ would otherwise join the rooms of every doorway not yet recognised. A piece of
 furniture stands in the region of the cell it is looked at or reached from
 (its record's `interaction_pose`): that cell is on the furniture's own side of
 any wall, where its nearest free cells may be across one. Furniture with no such
-pose, or with its pose on a cell the map does not know as free, has no region.
+pose (a learned detector knows no layout, so it gives none) stands in the region
+of the last region cell on the line of sight to its box from where the agent
+stood when it became a record (`seen_from`): walls block sight, so that cell is
+in the furniture's room even when it was seen through a doorway from another.
+Furniture with neither, or whose cell is in no region, has none.
 """
 
 from __future__ import annotations
@@ -23,7 +27,7 @@ from scipy.ndimage import label
 from hiprl.knowledge.grid import FREE
 from hiprl.knowledge.records import Box3D, KnownReceptacle
 from hiprl.knowledge.state import SpaceView
-from hiprl.sim.types import GRID_SIZE
+from hiprl.sim.types import GRID_SIZE, AgentPose
 
 
 def _doorway_cells(xs: np.ndarray, zs: np.ndarray, box: Box3D) -> np.ndarray:
@@ -51,8 +55,26 @@ class RoomRegions:
         self.labels, self.count = label(passable)  # 4-connected: a diagonal step crosses no wall corner
 
     def region_of(self, known: KnownReceptacle) -> int:
-        """The region of the cell the record is looked at from; 0 where that is unknown."""
-        pose = known.record.interaction_pose
-        if pose is None or not self.frame.contains(pose.cell):
-            return 0
-        return int(self.labels[self.frame.index(pose.cell)])
+        """The region the record stands in (the module's docstring says how); 0 where unknown."""
+        record = known.record
+        if record.interaction_pose is not None:
+            cell = record.interaction_pose.cell
+            return int(self.labels[self.frame.index(cell)]) if self.frame.contains(cell) else 0
+        if record.seen_from is not None:
+            return self._region_before(record.seen_from, record.box)
+        return 0
+
+    def _region_before(self, viewer: AgentPose, box: Box3D) -> int:
+        """The last region on the floor line from the viewer to the box's centre before it
+        enters the box's footprint."""
+        start = np.array([viewer.x, viewer.z])
+        end = np.array([(box.min[0] + box.max[0]) / 2, (box.min[2] + box.max[2]) / 2])
+        samples = max(int(np.ceil(np.linalg.norm(end - start) / (GRID_SIZE / 4))), 1) + 1
+        points = start + np.linspace(0.0, 1.0, samples)[:, None] * (end - start)
+        in_box = ((points[:, 0] >= box.min[0]) & (points[:, 0] <= box.max[0])
+                  & (points[:, 1] >= box.min[2]) & (points[:, 1] <= box.max[2]))
+        before = points[:np.argmax(in_box)] if in_box.any() else points
+        a, b, inside = self.frame.indices_of_points(before[:, 0], before[:, 1])
+        regions = self.labels[a[inside], b[inside]]
+        regions = regions[regions > 0]
+        return int(regions[-1]) if len(regions) else 0

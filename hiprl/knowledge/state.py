@@ -213,10 +213,12 @@ class DetectionsWriter:
 
     def add_receptacle(self, receptacle_class: str, box: Box3D, score: float, instance_id: str | None,
                        openable: bool, interaction_pose: AgentPose | None,
-                       colour: tuple[float, ...] | None = None, colour_pixels: int = 0) -> str:
+                       colour: tuple[float, ...] | None = None, colour_pixels: int = 0,
+                       seen_from: AgentPose | None = None) -> str:
         record_id = f"rec{next(self.__detections.ids)}"
         self.__detections.receptacles[record_id] = ReceptacleRecord(
-            record_id, receptacle_class, box, score, instance_id, openable, interaction_pose, colour, colour_pixels)
+            record_id, receptacle_class, box, score, instance_id, openable, interaction_pose, colour, colour_pixels,
+            seen_from)
         return record_id
 
     def update_receptacle(self, record_id: str, **changes) -> None:

@@ -18,7 +18,9 @@ and score they add up to. Detections with ids are written at once: the id
 already says they are real.
 
 A receptacle record keeps the colour feature of the detection that showed the most
-of it (EQA's "what color is the sofa?" reads it).
+of it (EQA's "what color is the sofa?" reads it), and the agent's pose in the view
+that made it a record (`seen_from`, when `integrate` is told the pose: it places a
+record without an interaction pose in a room, hiprl.knowledge.rooms).
 
 Each small object is assigned the receptacle that contains or supports it:
 among known receptacles that can hold its class, the one whose box is
@@ -128,7 +130,8 @@ class DetectionFusion:
         self._candidates.remove(candidate)
         return replace(detection, box=candidate.box, score=candidate.score)
 
-    def integrate(self, detections: Iterable[Detection]) -> FusionResult:
+    def integrate(self, detections: Iterable[Detection], seen_from: AgentPose | None = None) -> FusionResult:
+        """Merges one view's detections; `seen_from` is the agent's pose in that view."""
         detections = list(detections)
         self._views += 1
         new_objects, new_receptacles, updated = [], [], []
@@ -145,7 +148,7 @@ class DetectionFusion:
                 new_receptacles.append(self.writer.add_receptacle(
                     detection.object_class, detection.box, detection.score, detection.instance_id,
                     openable=detection.object_class in OPENABLE_CLASSES, interaction_pose=pose,
-                    **_colour_of(detection)))
+                    seen_from=seen_from, **_colour_of(detection)))
             else:
                 closer_look = detection.colour is not None and detection.pixels > record.colour_pixels
                 self.writer.update_receptacle(record.record_id, box=record.box.union(detection.box),

@@ -98,3 +98,25 @@ def test_the_room_is_read_from_the_region_not_from_what_is_near_across_a_wall():
     # On a map that knows nothing (no regions), the bed across the wall, within reach, decides.
     unmapped = room_regions(KnowledgeState(view.space.frame).view)
     assert room_of(television, furniture, unmapped) == "bedroom"
+
+
+def test_a_record_seen_through_a_doorway_stands_in_the_room_beyond_it():
+    """A learned detection has no interaction pose; the line of sight from where the agent stood
+    when it was recorded places it. A television seen from the east room through the doorway
+    at (2, 2) stands in the west room, with the furniture of its own side, not the viewer's."""
+    view = two_rooms_and_a_wall()
+    regions = room_regions(view)
+    known = {k.receptacle_class: k for k in view.receptacles()}
+    west, east = regions.region_of(known["television"]), regions.region_of(known["bed"])
+    assert west != east and 0 not in (west, east)
+    seen = Box3D((1.25, 0.0, 0.5), (1.75, 0.8, 1.0))
+
+    def region_seen_from(x, z):
+        knowledge = KnowledgeState(view.space.frame)
+        knowledge.claim_detections().add_receptacle(
+            "television", seen, 1.0, None, False, None, seen_from=AgentPose(x=x, z=z, rotation=270, horizon=0))
+        return regions.region_of(knowledge.view.receptacles()[0])
+
+    assert region_seen_from(2.5, 3.25) == west  # from the east room, through the doorway
+    assert region_seen_from(0.5, 2.5) == west  # from its own room
+    assert region_seen_from(1.5, 0.75) == 0  # from inside its own box: no floor on the way

@@ -182,3 +182,15 @@ def test_without_ids_a_detection_becomes_a_record_once_enough_views_have_seen_it
     other = _fresh_knowledge()
     with pytest.raises(ValueError, match="min_views"):
         DetectionFusion(other.view, other.claim_detections(), min_views=0)
+
+
+def test_a_receptacle_record_keeps_the_pose_it_was_first_recorded_from():
+    from hiprl.perception import Detection
+    knowledge = _fresh_knowledge()
+    fusion = DetectionFusion(knowledge.view, knowledge.claim_detections())
+    cabinet = Box3D((0.0, 0.0, 2.0), (0.5, 0.8, 2.4))
+    first, later = AgentPose(0.0, 0.5, rotation=0, horizon=0), AgentPose(0.25, 1.0, rotation=0, horizon=30)
+    fusion.integrate([Detection("Cabinet", cabinet, 0.6, 50)], seen_from=first)
+    fusion.integrate([Detection("Cabinet", cabinet, 0.9, 80)], seen_from=later)  # the same cabinet again
+    (record,) = [k.record for k in knowledge.view.receptacles()]
+    assert record.seen_from == first
