@@ -44,19 +44,20 @@ def step_counts(task_name: str, episodes: int, checkpoint: str) -> dict:
     GlobalHydra.instance().clear()
     task, agent = build(cfg.task), build_agent(cfg.controller, cfg)
     steps: Counter = Counter()
-    successes, simulators = 0, {}
+    done, simulators = [], {}
     with one_torch_thread():  # as the evaluation's workers run the network
-        for episode in task.episodes(cfg.split, count=episodes, seed=cfg.seed):
+        for index, episode in enumerate(task.episodes(cfg.split, count=episodes, seed=cfg.seed)):
             if episode.scene not in simulators:
                 simulators[episode.scene] = build(cfg.simulator, scene=episode.scene)
             simulator = simulators[episode.scene]
             outcome = agent.run_episode(simulator, task, episode)
-            successes += task.score(episode, outcome, simulator.metadata()).success
+            if task.score(episode, outcome, simulator.metadata()).success:
+                done.append(index)
             for entry in outcome.trace:
                 steps += entry_counts(entry, outcome.knowledge)
     for simulator in simulators.values():
         simulator.close()
-    return {"checkpoint": checkpoint, "episodes": episodes, "successes": successes,
+    return {"checkpoint": checkpoint, "episodes": episodes, "successes": len(done), "done": done,
             "steps": [[*key, count] for key, count in steps.most_common()]}
 
 

@@ -24,6 +24,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.ndimage import label
 
 from hiprl.controllers.acting import Actor
 from hiprl.controllers.search import AHEAD, UNREACHABLE, State, astar, heading_of, step_distances
@@ -109,6 +110,17 @@ class Navigator:
     def traversable(self) -> np.ndarray:
         cells = self.view.space.cells
         return cells == FREE if not self.config.mapped else cells != OCCUPIED
+
+    def reachable_from(self, pose: AgentPose) -> np.ndarray:
+        """The cells a walk from `pose` can reach on the map (MoveAhead moves along the grid's
+        axes, so 4-connected traversable cells)."""
+        traversable = self.traversable()
+        if not self.frame.contains(pose.cell):
+            return np.zeros_like(traversable)
+        a, b = self.frame.index(pose.cell)
+        traversable[a, b] = True
+        labels, _ = label(traversable)
+        return labels == labels[a, b]
 
     def _traversable_to(self, pose: AgentPose) -> np.ndarray:
         traversable = self.traversable()

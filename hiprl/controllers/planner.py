@@ -70,7 +70,7 @@ from hiprl.planning import (
     build_problem,
     load_goal,
 )
-from hiprl.sim.types import CAMERA_HEIGHT, GRID_SIZE, HORIZONS, INTERACTION_DISTANCE, AgentPose
+from hiprl.sim.types import CAMERA_HEIGHT, FIELD_OF_VIEW, GRID_SIZE, HORIZONS, INTERACTION_DISTANCE, AgentPose
 
 PLANNER_STATUSES = ("goal_reached", "impossible", "budget_exhausted", "planner_failed")
 
@@ -92,6 +92,8 @@ DOORWAY_DEPTH_RATIO = 0.6
 DOORWAY_SEARCH = 1
 #: Walks to a location chosen on the map that may fail before its receptacle is unreachable.
 MAP_POSE_ATTEMPTS = 3
+#: A pose chosen on the map sees the box's centre at least this far inside the image's edge.
+VIEW_MARGIN_DEGREES = 5.0
 #: The simulator's replies to an open or close of something already in that state, and the
 #: state they tell (opened or not).
 ALREADY = {"already open": True, "already closed": False}
@@ -141,13 +143,19 @@ def _clear_of_obstacles(cells: np.ndarray) -> np.ndarray:
     return (cells == FREE) & ~near
 
 
-def interaction_pose_near(view: KnowledgeView, receptacle: KnownReceptacle) -> AgentPose | None:
+def interaction_pose_near(view: KnowledgeView, receptacle: KnownReceptacle,
+                          reachable: np.ndarray | None = None) -> AgentPose | None:
     """A pose on a free cell within reach of a receptacle's box, facing it, for
-    receptacles the detector gave no interaction pose (no layout id).
+    receptacles the detector gave no interaction pose (no layout id); None where the map
+    has no cell for it.
 
     The nearest free cell is often floor seen at the furniture's foot, where the agent's
     body does not fit; a cell clear of mapped obstacles all around is chosen when one is
-    within reach."""
+    within reach. With `reachable` (cells the agent can walk to on its map), cells among
+    them come first: a cell the map walls off is a walk that fails, and its location leaves
+    the plan. Among those, cells from which a heading of the grid has the box's centre in the
+    frame come first: the nearest cell often sees it 40 degrees off every heading, outside
+    the image, where acting by image point finds nothing to act on."""
     space = view.space
     box = receptacle.record.box
     xs, zs = space.frame.cell_centres()
@@ -155,10 +163,13 @@ def interaction_pose_near(view: KnowledgeView, receptacle: KnownReceptacle) -> A
     gap = np.hypot(np.maximum(np.maximum(box.min[0] - xs, xs - box.max[0]), 0),
                    np.maximum(np.maximum(box.min[2] - zs, zs - box.max[2]), 0))
     within_reach = gap <= INTERACTION_DISTANCE - GRID_SIZE
-    candidates = within_reach & _clear_of_obstacles(space.cells)
-    if not candidates.any():
-        candidates = within_reach & (space.cells == FREE)
-    if not candidates.any():
+    clear, free = _clear_of_obstacles(space.cells), space.cells == FREE
+    walkable = reachable if reachable is not None else np.ones_like(free)
+    bearing = np.degrees(np.arctan2(cx - xs, cz - zs))
+    in_view = np.abs((bearing + 45) % 90 - 45) <= FIELD_OF_VIEW / 2 - VIEW_MARGIN_DEGREES
+    tiers = (clear & walkable & in_view, clear & walkable, free & walkable & in_view, free & walkable, clear, free)
+    candidates = next((within_reach & tier for tier in tiers if (within_reach & tier).any()), None)
+    if candidates is None:
         return None
     a, b = np.unravel_index(np.argmin(np.where(candidates, gap, np.inf)), gap.shape)
     x, z = float(xs[a, b]), float(zs[a, b])
@@ -308,10 +319,11 @@ class PlannerController:
         searched = self._search_places()
         relevant_receptacle, relevant_object = self._relevant(searched)
         elsewhere = self._subjects_elsewhere()
+        reachable = self.navigator.reachable_from(here)
         for known in self.view.receptacles():
             if known.status.unreachable or not relevant_receptacle(known) or known.record_id in elsewhere:
                 continue
-            pose = self._receptacle_pose(known, here)
+            pose = self._receptacle_pose(known, here, reachable)
             if pose is None or not self.navigator.frame.contains(pose.cell):
                 continue
             poses.setdefault(_pose_key(pose), pose)
@@ -350,9 +362,10 @@ class PlannerController:
                               held=held.record_id if held is not None else None)
         return state, {names[k]: poses[k] for k in names}, receptacles_at
 
-    def _receptacle_pose(self, known: KnownReceptacle, here: AgentPose) -> AgentPose | None:
+    def _receptacle_pose(self, known: KnownReceptacle, here: AgentPose, reachable: np.ndarray) -> AgentPose | None:
         """Where the agent stands to act on a receptacle: where it opened it, else the layout's
-        pose (GT perception), else one chosen on the map; None where there is none."""
+        pose (GT perception), else one chosen on the map among the `reachable` cells where it
+        can; None where there is none."""
         opened_from = self._opened_at.get(known.record_id)
         if opened_from is not None:
             # A door this agent opened by image point is closed from where it was opened: its
@@ -363,7 +376,7 @@ class PlannerController:
             return known.record.interaction_pose
         if known.receptacle_class == DOORWAY:
             return doorway_pose(self.view, known, here)
-        return interaction_pose_near(self.view, known)
+        return interaction_pose_near(self.view, known, reachable)
 
     def _plan(self):
         goal = self.view.goal

@@ -2,6 +2,7 @@
 kitchen (tests/controllers/fake_kitchen.py): interaction poses chosen on the map, targets named
 by image points, and the simulator's replies used."""
 
+import math
 from dataclasses import replace
 
 import numpy as np
@@ -13,6 +14,7 @@ from hiprl.knowledge import FREE, OCCUPIED, Box3D, GridFrame, KnowledgeState
 from hiprl.perception import GroundTruthDetector
 from hiprl.planning import CloseObject, FastDownwardPlanner, OpenObject
 from hiprl.sim.layout import load_layout
+from hiprl.sim.types import FIELD_OF_VIEW, AgentPose
 from hiprl.tasks.vsp import VSPEpisode
 
 SCENE = "FloorPlan1"
@@ -102,6 +104,41 @@ def test_an_interaction_pose_on_the_map_keeps_clear_of_mapped_obstacles():
     cells[:, :7] = OCCUPIED
     view, record_id = _knowledge_with(cells, frame, box)
     assert frame.index(interaction_pose_near(view, view.receptacle(record_id)).cell)[1] == 7
+
+
+def test_an_interaction_pose_on_the_map_is_one_the_agent_can_walk_to():
+    frame = GridFrame(origin=(0, 0), shape=(10, 10))
+    cells = np.full(frame.shape, FREE, dtype=np.int8)
+    cells[:, 8:] = OCCUPIED  # the counter, the cabinet in it
+    cells[:, 4] = OCCUPIED  # a wall between the agent's side (b < 4) and the counter's foot
+    box = Box3D((1.0, 0.0, 2.0), (1.5, 0.9, 2.25))
+    view, record_id = _knowledge_with(cells, frame, box)
+    reachable = np.zeros(frame.shape, dtype=bool)
+    reachable[:, :4] = True
+    # Without knowing where the agent can walk, the nearest clear cell: behind the wall.
+    assert frame.index(interaction_pose_near(view, view.receptacle(record_id)).cell)[1] == 6
+    pose = interaction_pose_near(view, view.receptacle(record_id), reachable)
+    a, b = frame.index(pose.cell)
+    assert reachable[a, b] and b == 3  # beside the wall, but the only walkable row within reach
+    assert pose.rotation == 0
+
+
+def _sees_centre(pose, box: Box3D) -> bool:
+    cx, _, cz = box.centre
+    bearing = math.degrees(math.atan2(cx - pose.x, cz - pose.z))
+    return abs((bearing - pose.rotation + 180) % 360 - 180) < FIELD_OF_VIEW / 2
+
+
+def test_an_interaction_pose_on_the_map_has_the_box_in_the_frame():
+    # A small box off the grid's axes: the nearest cells see it about 45 degrees off every heading.
+    frame = GridFrame(origin=(0, 0), shape=(12, 12))
+    cells = np.full(frame.shape, FREE, dtype=np.int8)
+    box = Box3D((1.55, 0.8, 1.55), (1.7, 0.95, 1.7))
+    view, record_id = _knowledge_with(cells, frame, box)
+    pose = interaction_pose_near(view, view.receptacle(record_id))
+    assert _sees_centre(pose, box)
+    # The cell diagonally below the box is as near, and sees it 45 degrees off both headings.
+    assert not any(_sees_centre(AgentPose(x=1.25, z=1.25, rotation=r, horizon=30), box) for r in (0, 90))
 
 
 def test_a_location_chosen_on_the_map_is_retried_before_its_receptacle_is_unreachable():
