@@ -21,42 +21,25 @@ import json
 from collections import Counter
 from pathlib import Path
 
-from hydra import compose, initialize_config_dir
-from hydra.core.global_hydra import GlobalHydra
-
-from hiprl.config import register_configs
-from hiprl.resources import CONF_DIR
-from hiprl.runner.build import build, build_agent
-from hiprl.runner.evaluate import one_torch_thread
+from planner_episodes import evaluation_episodes, planner_only
 
 ROWS_SHOWN = 30  # the most frequent (kind, class, outcome) rows in the markdown table
 
 
 def step_counts(task_name: str, episodes: int, checkpoint: str) -> dict:
     """Outcome counts of the executed plan actions, and the tasks done, over the first episodes."""
-    overrides = [f"task={task_name}", "controller=planner_only", "perception=learned"]
+    overrides = ["perception=learned"]
     if checkpoint != "shipped":
         overrides.append(f"perception.checkpoint={checkpoint}")
-    register_configs()
-    GlobalHydra.instance().clear()
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="config", overrides=overrides)
-    GlobalHydra.instance().clear()
-    task, agent = build(cfg.task), build_agent(cfg.controller, cfg)
+    cfg, task, agent = planner_only(task_name, overrides)
     steps: Counter = Counter()
-    done, simulators = [], {}
-    with one_torch_thread():  # as the evaluation's workers run the network
-        for index, episode in enumerate(task.episodes(cfg.split, count=episodes, seed=cfg.seed)):
-            if episode.scene not in simulators:
-                simulators[episode.scene] = build(cfg.simulator, scene=episode.scene)
-            simulator = simulators[episode.scene]
-            outcome = agent.run_episode(simulator, task, episode)
-            if task.score(episode, outcome, simulator.metadata()).success:
-                done.append(index)
-            for entry in outcome.trace:
-                steps += entry_counts(entry, outcome.knowledge)
-    for simulator in simulators.values():
-        simulator.close()
+    done = []
+    for index, (episode, simulator) in enumerate(evaluation_episodes(cfg, task, episodes)):
+        outcome = agent.run_episode(simulator, task, episode)
+        if task.score(episode, outcome, simulator.metadata()).success:
+            done.append(index)
+        for entry in outcome.trace:
+            steps += entry_counts(entry, outcome.knowledge)
     return {"checkpoint": checkpoint, "episodes": episodes, "successes": len(done), "done": done,
             "steps": [[*key, count] for key, count in steps.most_common()]}
 

@@ -27,13 +27,7 @@ from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
-from hydra import compose, initialize_config_dir
-from hydra.core.global_hydra import GlobalHydra
-
-from hiprl.config import register_configs
-from hiprl.resources import CONF_DIR
-from hiprl.runner.build import build, build_agent
-from hiprl.runner.evaluate import one_torch_thread
+from planner_episodes import evaluation_episodes, planner_only
 
 PERCEPTIONS = ("learned", "learned_masks", "learned_depth", "gt", "gt_without_ids")
 CATEGORIES = ("object never in view", "in view, never detected", "detected, task failed", "task done")
@@ -108,29 +102,17 @@ def episode_record(views: list[tuple[int, bool]], success: bool, min_pixels: int
 
 def watch(task_name: str, episodes: int, min_pixels: int, perception: str) -> list[dict]:
     group = "gt" if perception == "gt_without_ids" else perception
-    overrides = [f"task={task_name}", "controller=planner_only", f"perception={group}"]
-    register_configs()
-    GlobalHydra.instance().clear()
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="config", overrides=overrides)
-    GlobalHydra.instance().clear()
-    task, agent = build(cfg.task), build_agent(cfg.controller, cfg)
+    cfg, task, agent = planner_only(task_name, [f"perception={group}"])
     if perception == "gt_without_ids":
         agent.perception = WithoutIds(agent.perception)
     watched = agent.perception = WatchedDetector(agent.perception)
-    records, simulators = [], {}
-    with one_torch_thread():  # as the evaluation's workers run the network
-        for episode in task.episodes(cfg.split, count=episodes, seed=cfg.seed):
-            if episode.scene not in simulators:
-                simulators[episode.scene] = build(cfg.simulator, scene=episode.scene)
-            simulator = simulators[episode.scene]
-            watched.start(simulator, episode.object)
-            outcome = agent.run_episode(simulator, task, episode)
-            success = bool(task.score(episode, outcome, simulator.metadata()).success)
-            records.append({"scene": episode.scene, "seed": episode.seed, "object": episode.object,
-                            "status": outcome.status, **episode_record(watched.views, success, min_pixels)})
-    for simulator in simulators.values():
-        simulator.close()
+    records = []
+    for episode, simulator in evaluation_episodes(cfg, task, episodes):
+        watched.start(simulator, episode.object)
+        outcome = agent.run_episode(simulator, task, episode)
+        success = bool(task.score(episode, outcome, simulator.metadata()).success)
+        records.append({"scene": episode.scene, "seed": episode.seed, "object": episode.object,
+                        "status": outcome.status, **episode_record(watched.views, success, min_pixels)})
     return records
 
 
