@@ -6,6 +6,7 @@ defaults:
   - simulator: kitchen  # before task: a task may bring its own (task=eqa: simulator=house)
   - task: vsp
   - perception: gt
+  - optional perception_for_task: ${task}_${perception}  # a task's own perception settings
   - navigation: mapped
   - planner: fast_downward
   - controller: hiprl

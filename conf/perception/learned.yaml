@@ -17,6 +17,7 @@ vocabulary:                   # the classes of the simulator's scenes: the weigh
 min_pixels: 4                 # instances smaller than this say little about where they are
 min_receptacle_pixels: 16     # receptacles smaller than this are dropped too (null: min_pixels)
 min_score: 0.2                # centre confidence times class probability
+min_receptacle_score: null    # receptacles' floor (null: min_score)
 centre_threshold: 0.1         # heatmap peaks below this start no instance
 centre_kernel: 3              # pixels: the peak-finding window (odd)
 max_centres: 32               # instances per frame at most

@@ -125,7 +125,8 @@ class LearnedDetector:
     confidence times class probability) or `min_pixels` pixels are dropped, receptacles (and other
     large things: classes not among the small objects) below `min_receptacle_pixels` pixels too
     (None: `min_pixels`): a sliver of a cabinet is more often a false one (16, the best
-    receptacle F1 in benchmarks/perception/operating_point.md); `centre_threshold`,
+    receptacle F1 in benchmarks/perception/operating_point.md), and below
+    `min_receptacle_score` (None: `min_score`); `centre_threshold`,
     `centre_kernel` and `max_centres` choose the instance centres
     (`extract_instances`). With a `depth_estimator` (the depth camera's,
     `perception=learned_masks`) masks are lifted with its depth instead of the
@@ -138,7 +139,8 @@ class LearnedDetector:
 
     def __init__(self, checkpoint: str | None = None, image_size: Sequence[int] | None = None,
                  vocabulary: Vocabulary = IQUAD, min_pixels: int = 4, min_score: float = 0.2,
-                 min_receptacle_pixels: int | None = 16, centre_threshold: float = 0.1,
+                 min_receptacle_pixels: int | None = 16, min_receptacle_score: float | None = None,
+                 centre_threshold: float = 0.1,
                  centre_kernel: int = 3, max_centres: int = 32,
                  depth_estimator: DepthEstimator | None = None, depth_relative_error: float = 0.1):
         if min_pixels < 1:
@@ -146,8 +148,9 @@ class LearnedDetector:
         if min_receptacle_pixels is not None and min_receptacle_pixels < min_pixels:
             raise ValueError(f"min_receptacle_pixels must be at least min_pixels ({min_pixels}), "
                              f"got {min_receptacle_pixels}")
-        if not 0.0 <= min_score <= 1.0:
-            raise ValueError(f"min_score must be in 0..1, got {min_score}")
+        for name, score in (("min_score", min_score), ("min_receptacle_score", min_receptacle_score)):
+            if score is not None and not 0.0 <= score <= 1.0:
+                raise ValueError(f"{name} must be in 0..1, got {score}")
         if centre_kernel < 1 or centre_kernel % 2 == 0:
             raise ValueError(f"centre_kernel must be an odd number of pixels, got {centre_kernel}")
         if max_centres < 1:
@@ -165,6 +168,7 @@ class LearnedDetector:
         self.image_size: tuple[int, int] = tuple(contents["image_size"])
         self.min_pixels, self.min_score = min_pixels, min_score
         self.min_receptacle_pixels = min_pixels if min_receptacle_pixels is None else min_receptacle_pixels
+        self.min_receptacle_score = min_score if min_receptacle_score is None else min_receptacle_score
         self.centre_threshold, self.centre_kernel, self.max_centres = centre_threshold, centre_kernel, max_centres
         self.depth_estimator = depth_estimator
         self.depth_relative_error = depth_relative_error
@@ -208,11 +212,12 @@ class LearnedDetector:
                 raise ValueError("the learned detector's depth_estimator gave no depth for this observation")
         detections = []
         for instance in instances:
-            if instance.score < self.min_score:
-                continue
             object_class = self.classes[instance.object_class]
+            receptacle = is_receptacle_class(object_class)
+            if instance.score < (self.min_receptacle_score if receptacle else self.min_score):
+                continue
             instance_pixels = np.flatnonzero(instance.mask)
-            if is_receptacle_class(object_class) and instance_pixels.size < self.min_receptacle_pixels:
+            if receptacle and instance_pixels.size < self.min_receptacle_pixels:
                 continue
             lifted = box_of_pixels(instance_pixels, depth, observation.pose, intrinsics, self.min_pixels)
             if lifted is not None:

@@ -87,6 +87,23 @@ def test_receptacles_can_need_more_pixels_than_small_objects(weights):
         LearnedDetector(checkpoint=str(weights), min_pixels=8, min_receptacle_pixels=4)
 
 
+def test_receptacles_can_have_their_own_score_floor(weights):
+    """`min_receptacle_score` keeps or drops receptacles by their score and leaves small objects
+    to `min_score`; outside 0..1 it is refused."""
+    observation = RgbAndPoseOnly(rgb_of(synthetic_frames(1, seed=5)[0]), POSE)
+    every = LearnedDetector(checkpoint=str(weights), image_size=[32, 32], min_score=0.0,
+                            min_receptacle_pixels=None).detect(observation, intrinsics(32))
+    assert any(d.is_receptacle for d in every) and any(not d.is_receptacle for d in every)
+    top_receptacle = max(d.score for d in every if d.is_receptacle)
+    strict = LearnedDetector(checkpoint=str(weights), image_size=[32, 32], min_score=0.0,
+                             min_receptacle_pixels=None, min_receptacle_score=top_receptacle + 1e-6)
+    detections = strict.detect(observation, intrinsics(32))
+    assert not any(d.is_receptacle for d in detections)
+    assert [d.box for d in detections] == [d.box for d in every if not d.is_receptacle]
+    with pytest.raises(ValueError, match="min_receptacle_score must be in 0..1"):
+        LearnedDetector(checkpoint=str(weights), min_receptacle_score=1.5)
+
+
 def test_an_observation_without_rgb_or_of_another_size_is_a_clear_error(weights):
     detector = LearnedDetector(checkpoint=str(weights))
     observation = render({}, POSE, size=32)  # depth and masks, no RGB
@@ -332,3 +349,17 @@ def test_an_interaction_point_stays_on_the_deepest_part_of_a_predicted_mask():
     blob = np.zeros((16, 16), dtype=bool)
     blob[4:11, 4:11] = True
     assert interior_point(blob) == (7.5 / 16, 7.5 / 16)
+
+
+@pytest.mark.parametrize(("overrides", "floor"), [
+    (["task=iqa", "perception=learned"], 0.4),
+    (["task=iqa", "perception=learned_masks"], 0.4),
+    (["task=vsp", "perception=learned"], 0.2),
+    (["task=eqa", "perception=learned"], 0.2),
+    (["task=iqa", "perception=learned", "perception.min_score=0.3"], 0.3),
+    (["+experiment/paper_jobs=iqa/unseen_hiprl_learned"], 0.4),
+])
+def test_the_score_floor_is_the_tasks_own_and_the_command_line_still_wins(compose_app, overrides, floor):
+    # IQA counts every record, so a stray detection is a wrong answer: its floor is higher
+    # (conf/perception_for_task/); a value on the command line is applied after it.
+    assert compose_app(*overrides).perception.min_score == floor
