@@ -16,7 +16,7 @@ vocabulary:                   # the classes of the simulator's scenes: the weigh
   simulator: ${simulator._target_}
 min_pixels: 4                 # instances smaller than this say little about where they are
 min_receptacle_pixels: 16     # receptacles smaller than this are dropped too (null: min_pixels)
-min_score: 0.2                # centre confidence times class probability
+min_score: 0.2                # centre confidence times class probability (IQA: 0.4, conf/perception_for_task/)
 min_receptacle_score: null    # receptacles' floor (null: min_score)
 centre_threshold: 0.1         # heatmap peaks below this start no instance
 centre_kernel: 3              # pixels: the peak-finding window (odd)
