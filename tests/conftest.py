@@ -5,22 +5,13 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import pytest
-from hydra import compose, initialize_config_dir
-from hydra.core.global_hydra import GlobalHydra
 from omegaconf import DictConfig
 
-from hiprl.config import register_configs
-from hiprl.resources import CONF_DIR
+from hiprl.runner.app import compose_app_config
 
 
 def _compose_app_config(*overrides: str, hydra_config: bool = False) -> DictConfig:
-    register_configs()
-    GlobalHydra.instance().clear()
-    try:
-        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-            return compose(config_name="config", overrides=list(overrides), return_hydra_config=hydra_config)
-    finally:
-        GlobalHydra.instance().clear()
+    return compose_app_config(overrides, return_hydra_config=hydra_config)
 
 
 @pytest.fixture

@@ -28,16 +28,13 @@ import time
 from collections import defaultdict
 
 import torch
-from hydra import compose, initialize_config_dir
-from hydra.core.global_hydra import GlobalHydra
 
-from hiprl.config import register_configs
 from hiprl.learning.a3c import train
 from hiprl.learning.hierarchical_env import HierarchicalEnv
 from hiprl.learning.kitchen_env import KitchenFactory
 from hiprl.learning.training import TrainingSettings, _training_episodes
 from hiprl.learning.vocabulary import default_vocabulary
-from hiprl.resources import CONF_DIR
+from hiprl.runner.app import compose_app_config
 from hiprl.runner.build import build
 from hiprl.runner.modes import simulator_factory
 
@@ -106,12 +103,8 @@ class TimedHierarchicalEnv(HierarchicalEnv):
 def training_parts(task_name: str):
     """The task, simulator, detector, navigation and planner `mode=train task=<task_name>`
     builds from the committed config."""
-    register_configs()
-    GlobalHydra.instance().clear()
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="config", overrides=["mode=train", f"task={task_name}", "controller=hiprl",
-                                                       "perception=gt", "navigation=mapped"])
-    GlobalHydra.instance().clear()
+    cfg = compose_app_config(["mode=train", f"task={task_name}", "controller=hiprl", "perception=gt",
+                              "navigation=mapped"])
     simulator = simulator_factory(cfg)
     return build(cfg.task), simulator, build(cfg.perception), build(cfg.navigation), build(cfg.planner)
 

@@ -6,24 +6,16 @@ from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
 
-from hydra import compose, initialize_config_dir
-from hydra.core.global_hydra import GlobalHydra
 from omegaconf import DictConfig
 
-from hiprl.config import register_configs
-from hiprl.resources import CONF_DIR
+from hiprl.runner.app import compose_app_config
 from hiprl.runner.build import build, build_agent
 from hiprl.runner.evaluate import one_torch_thread
 
 
 def planner_only(task_name: str, overrides: Sequence[str] = ()) -> tuple[DictConfig, object, object]:
     """(config, task, agent) for Planner Only on `task_name`, with further overrides."""
-    register_configs()
-    GlobalHydra.instance().clear()
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="config",
-                      overrides=[f"task={task_name}", "controller=planner_only", *overrides])
-    GlobalHydra.instance().clear()
+    cfg = compose_app_config([f"task={task_name}", "controller=planner_only", *overrides])
     return cfg, build(cfg.task), build_agent(cfg.controller, cfg)
 
 

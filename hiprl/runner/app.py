@@ -11,6 +11,7 @@ from __future__ import annotations
 import itertools
 import re
 import sys
+from collections.abc import Sequence
 
 import hydra
 from hydra import compose, initialize_config_dir
@@ -63,6 +64,19 @@ def _job_overrides(overrides: list[str], multirun: bool) -> list[list[str]]:
             values = [override.get_value_element_as_str()] if override.value() is not None else ["null"]
         choices.append([f"{key}={value}" if override.type.name != "DEL" else key for value in values])
     return [list(job) for job in itertools.product(*choices)]
+
+
+def compose_app_config(overrides: Sequence[str] = (), return_hydra_config: bool = False) -> DictConfig:
+    """The config `python -m hiprl` composes for these command-line overrides, not validated and
+    not run (benchmarks and tests build parts of the app from it); with `return_hydra_config`,
+    Hydra's own node (`cfg.hydra`: launcher, sweeper, choices) too."""
+    register_configs()
+    GlobalHydra.instance().clear()
+    try:
+        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+            return compose(config_name=CONFIG_NAME, overrides=list(overrides), return_hydra_config=return_hydra_config)
+    finally:
+        GlobalHydra.instance().clear()
 
 
 def check_command_line(argv: list[str]) -> None:

@@ -219,21 +219,12 @@ def test_the_learned_agent_asks_the_simulator_for_rgb_alone(weights):
     assert rendered == {"rgb"}, recorder.asked
 
 
-def test_the_shipped_weights_load_for_the_default_simulator_and_see_a_kitchen():
+def test_the_shipped_weights_load_for_the_default_simulator_and_see_a_kitchen(compose_app):
     """perception=learned on the embedded defaults: the packaged weights, 64x64, and in a
     training room's first view they find the counter, with depths where the room is."""
-    from hydra import compose, initialize_config_dir
-    from hydra.core.global_hydra import GlobalHydra
-
-    from hiprl.config import register_configs
-    from hiprl.resources import CONF_DIR
     from hiprl.sim.kitchen import KitchenSimulator
 
-    register_configs()
-    GlobalHydra.instance().clear()
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="config", overrides=["perception=learned"])
-    detector = build(cfg.perception)
+    detector = build(compose_app("perception=learned").perception)
     assert isinstance(detector, LearnedDetector) and detector.image_size == (64, 64)
     with KitchenSimulator("FloorPlan14", width=64, height=64) as sim:
         observation = sim.reset(seed=0, modalities=("rgb", "depth"))
@@ -311,23 +302,12 @@ def test_gt_masks_with_learned_depth_keep_the_ids_and_lift_with_the_network(weig
 
 
 @pytest.mark.parametrize("choice", ["learned_masks", "learned_depth"])
-def test_the_two_halves_of_learned_perception_are_config_choices(choice):
+def test_the_two_halves_of_learned_perception_are_config_choices(choice, compose_app):
     from hiprl.perception import SensorDepth, depth_estimator_of
     from hiprl.runner.app import check_command_line
 
     check_command_line([f"perception={choice}", "task=iqa"])  # composes and validates
-    from hydra import compose, initialize_config_dir
-    from hydra.core.global_hydra import GlobalHydra
-
-    from hiprl.config import register_configs
-    from hiprl.resources import CONF_DIR
-
-    register_configs()
-    GlobalHydra.instance().clear()
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="config", overrides=[f"perception={choice}"])
-    GlobalHydra.instance().clear()
-    detector = build(cfg.perception)
+    detector = build(compose_app(f"perception={choice}").perception)
     if choice == "learned_masks":
         assert isinstance(detector, LearnedDetector) and isinstance(depth_estimator_of(detector), SensorDepth)
     else:
