@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import json
 import shlex
 import subprocess
 import sys
@@ -17,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
-from test_dataset import build_killed_after
+from test_dataset import build_killed_after, frames_of, manifest_of
 from test_networks import perfect_outputs
 from test_perception_training import TINY_NETWORK
 
@@ -64,19 +63,6 @@ def tiny(tmp_path_factory) -> Path:
     summary = build_dataset(root, tiny_spec())
     assert summary["rendered"] == 15 and summary["kept"] == 0
     return root
-
-
-def manifest_of(root: Path) -> dict:
-    return json.loads((root / "manifest.json").read_text())
-
-
-def frames_of(root: Path, split: str):
-    for entry in manifest_of(root)["shards"]:
-        if entry["split"] == split:
-            with np.load(root / entry["file"]) as shard:
-                arrays = {key: shard[key] for key in shard.files}
-            for i in range(entry["frames"]):
-                yield arrays, i
 
 
 def test_house_frames_are_labelled_in_eqa_classes_and_agree_with_the_simulator(tiny):
