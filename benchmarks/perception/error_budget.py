@@ -26,11 +26,11 @@ import argparse
 import json
 import random
 import sys
-from dataclasses import replace
 from pathlib import Path
 
 from planner_episodes import evaluation_episodes
 from scipy.stats import binomtest
+from target_seen import WithoutIds
 
 from hiprl.perception.detector import is_receptacle_class
 from hiprl.runner.app import compose_app_config
@@ -49,8 +49,9 @@ def unseen_recall() -> dict[str, float]:
 
 
 class DegradedDetector:
-    """GT detections without the simulator's ids, each dropped with probability 1 - recall of its
-    class when it is of the kind `degradation` names; per view or for the whole episode."""
+    """GT detections, each dropped with probability 1 - recall of its class when it is of the kind
+    `degradation` names; per view or for the whole episode (drawn by the detection's id, which
+    `WithoutIds` then takes away)."""
 
     def __init__(self, detector, degradation: str, recall: dict[str, float]):
         self.detector, self.recall = detector, recall
@@ -75,13 +76,14 @@ class DegradedDetector:
     def detect(self, observation, intrinsics):
         detections = self.detector.detect(observation, intrinsics)
         self.view += 1
-        return [replace(d, instance_id=None) for d in detections if self._kept(d)]
+        return [d for d in detections if self._kept(d)]
 
 
 def run(task_name: str, controller: str, degradation: str, episodes: int, recall: dict[str, float]) -> list[dict]:
     cfg = compose_app_config([f"task={task_name}", f"controller={controller}", "perception=gt"])
     task, agent = build(cfg.task), build_agent(cfg.controller, cfg)
-    detector = agent.perception = DegradedDetector(agent.perception, degradation, recall)
+    detector = DegradedDetector(agent.perception, degradation, recall)
+    agent.perception = WithoutIds(detector)
     rows = []
     for episode, simulator in evaluation_episodes(cfg, task, episodes):
         detector.start(episode.seed)
