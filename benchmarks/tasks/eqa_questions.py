@@ -29,7 +29,9 @@ NOTES = [
      "white/grey/black), which is why white, black and grey lead. The narrowest palettes have three "
      "colours (1.58 bits), so the entropy filter drops few colour questions: those that few training "
      "houses ask, whose answers there happen to be uneven."),
-    "- Of EQA V1's prepositions only `next to` is asked (see the rules above).",
+    ("- Every preposition of EQA V1 is asked, `next to` most: what stands on or hangs over furniture is "
+     "one of three classes (hiprl.sim.house_layout.THINGS_ON_FURNITURE) on or over one of eight, so few "
+     "such question texts reach the entropy filter's 1.5 bits; those that do are answered by a third each."),
 ]
 
 
@@ -55,9 +57,10 @@ def rules() -> list[str]:
     return [
         "## Rules and thresholds", "",
         f"- Types: {types}.",
-        (f"- Relations: {', '.join(eqa.RELATIONS)} only: footprints at most {eqa.NEXT_TO_GAP} m apart in one "
-        "room, exactly one such object. Every object stands on the floor, so on/above/below/under never "
-        "hold."),
+        (f"- Relations: {', '.join(eqa.RELATIONS)}. Next to: two objects on the floor of one room, footprints "
+        f"at most {eqa.NEXT_TO_GAP} m apart; on / below: footprints overlapping, the upper one's bottom at most "
+        f"{eqa.ON_GAP} m over the lower one's top (a thing standing on furniture); above / under: the same, "
+        "higher (a thing hung on the wall over furniture). Exactly one such object."),
         ("- Uniqueness: location and color ask about a class that occurs once in the house; color_room and "
         "relate about a class that occurs once in a room whose type names one room of the house."),
         f"- Blacklists: {blacklists}.",
@@ -94,6 +97,8 @@ def main() -> None:
                      + [str(per_type[t]) for t in eqa.QUESTION_TYPES])
         language_only.append([split] + [percent(right[t], per_type[t]) for t in eqa.QUESTION_TYPES]
                              + [percent(sum(right.values()), len(episodes[split]))])
+    relations = [[split] + [str(sum(e.relation == r for e in episodes[split])) for r in eqa.RELATIONS]
+                 for split in HOUSE_SPLITS]
     distributions = []
     for split, made in episodes.items():
         for question_type in eqa.QUESTION_TYPES:
@@ -112,6 +117,7 @@ def main() -> None:
         *rules(), "", "## Split sizes", "",
         *table(["split", "houses", "questions before the filter", "after", "episodes (EQA V1's)",
                 *eqa.QUESTION_TYPES], sizes), "",
+        "Relate questions by preposition:", "", *table(["split", *eqa.RELATIONS], relations), "",
         "## Language Only", "",
         "The most frequent training answer of each question text (`eqa.language_only_answer`).", "",
         *table(["split", *eqa.QUESTION_TYPES, "all"], language_only), "",

@@ -54,7 +54,7 @@ class EpisodeOutcome:
 def goal_of(episode: Any) -> Goal:
     """The knowledge state's goal for an IQA, VSP or EQA episode."""
     if hasattr(episode, "house"):  # EQA: about one piece of furniture of a house
-        return Goal("eqa", episode.object, asks=episode.type, room=episode.room)
+        return Goal("eqa", episode.object, asks=episode.type, room=episode.room, relation=episode.relation)
     if hasattr(episode, "question"):
         if episode.type not in ("existence", "counting", "contains"):
             raise ValueError(f"unknown IQA question type {episode.type!r}")

@@ -9,8 +9,13 @@ surroundings say it stands in a room of the type the question names (where it na
 one), then one the agent looked at, then the first seen:
 - color, color_room: the colour namer's name for the colour feature of the subject's
   pixels (hiprl.perception.colour), from the view that showed the most of it;
-- relate ("what is next to the sofa?"): the class of the known piece of furniture
-  whose box comes nearest the subject's on the floor plane;
+- relate: the class of the known piece of furniture so related to the subject. "next to":
+  of the furniture standing on the floor (its box starting at most FLOOR_LEVEL up) that does
+  not stand over or under the subject, the one whose box comes nearest the subject's on the
+  floor plane; "on" / "above": of the furniture whose box overlaps the subject's on the floor
+  plane and starts over its top, the one resting on it (its bottom within RESTING_GAP of the
+  subject's top) / the lowest of those higher than that; "below" / "under" the same with the
+  subject over the furniture;
 - location: the room type most probable given the classes of the furniture known in the
   subject's room, by the houses' furniture statistics (each room type's chance of holding
   each class, hiprl.sim.house_layout.ROOM_FURNITURE), with every room type equally likely
@@ -36,6 +41,8 @@ from hiprl.sim.house_layout import ROOM_FURNITURE, ROOM_TYPES
 MAX_COUNT = 3  # IQUAD's counting answers are 0..3
 ROOM_RADIUS = 3.0  # metres from the subject's box: about a room's half-width
 UNLIKELY = 0.02  # the chance given a class a room type never holds (a stray record, a wide radius)
+FLOOR_LEVEL = 0.3  # metres: a box starting no higher stands on the floor (things on furniture start higher)
+RESTING_GAP = 0.15  # metres between a top and a bottom that still rest on each other (boxes from depth are rough)
 
 Answer = bool | int | str
 
@@ -71,8 +78,8 @@ def eqa_answer(view: KnowledgeView, goal: Goal) -> str | None:
         colour = subject.record.colour
         return None if colour is None else ColourNamer.load().name(colour)
     if goal.asks == "relate":
-        nearest = min(others, key=lambda k: _floor_gap(subject, k), default=None)
-        return None if nearest is None else nearest.receptacle_class
+        related = _related(goal.relation, subject, others)
+        return None if related is None else related.receptacle_class
     if goal.asks == "location":
         return room_of(subject, furniture, regions)
     raise ValueError(f"unknown EQA question type {goal.asks!r}")
@@ -110,6 +117,32 @@ def most_likely_room(subject_class: str, nearby_classes: list[str]) -> str:
 @cache
 def _room_chances() -> dict[str, dict[str, float]]:
     return {room_type: {c: max(p, UNLIKELY) for c, p, _ in ROOM_FURNITURE[room_type]} for room_type in ROOM_TYPES}
+
+
+def _related(relation: str | None, subject: KnownReceptacle, others: list[KnownReceptacle]) -> KnownReceptacle | None:
+    """The known furniture that best answers "what is <relation> the <subject>?" (see the module's
+    docstring), None where none does."""
+    lo, hi = subject.record.box.min, subject.record.box.max
+    if relation == "next to":
+        standing = [k for k in others if k.record.box.min[1] <= FLOOR_LEVEL and not _overlapping(subject, k)]
+        return min(standing, key=lambda k: _floor_gap(subject, k), default=None)
+    if relation in ("on", "above"):  # furniture over the subject: how far its bottom is over the subject's top
+        heights = [(k.record.box.min[1] - hi[1], k) for k in others if _overlapping(subject, k)]
+    elif relation in ("below", "under"):  # furniture under the subject: how far the subject's bottom is over its top
+        heights = [(lo[1] - k.record.box.max[1], k) for k in others if _overlapping(subject, k)]
+    else:
+        raise ValueError(f"unknown EQA relation {relation!r}")
+    if relation in ("on", "below"):
+        resting = [(abs(height), k) for height, k in heights if abs(height) <= RESTING_GAP]
+    else:
+        resting = [(height, k) for height, k in heights if height > RESTING_GAP]
+    return min(resting, key=lambda pair: pair[0], default=(None, None))[1]
+
+
+def _overlapping(a: KnownReceptacle, b: KnownReceptacle) -> bool:
+    """Whether two boxes' footprints overlap."""
+    lo_a, hi_a, lo_b, hi_b = a.record.box.min, a.record.box.max, b.record.box.min, b.record.box.max
+    return all(lo_a[k] < hi_b[k] and lo_b[k] < hi_a[k] for k in (0, 2))
 
 
 def _floor_gap(a: KnownReceptacle, b: KnownReceptacle) -> float:

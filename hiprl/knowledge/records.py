@@ -154,7 +154,9 @@ class Goal:
     iqa_contains, vsp, eqa); `receptacle_class` is None for whole-room questions.
     For EQA, `object_class` is the class the question is about (a piece of furniture),
     `asks` what the Answerer reads off it (location, color, color_room or relate) and
-    `room` the room type the question names (color_room, relate; else None).
+    `room` the room type the question names (color_room, relate; else None) and
+    `relation` the preposition a relate question asks with ("next to", "on", "below",
+    "above" or "under"; else None).
     """
 
     template: str
@@ -162,3 +164,4 @@ class Goal:
     receptacle_class: str | None = None
     asks: str | None = None
     room: str | None = None
+    relation: str | None = None

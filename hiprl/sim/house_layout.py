@@ -26,6 +26,15 @@ named `house-<split>-<index>` (e.g. "house-train-12"), its `scene`.
   before every doorway clear, leaves the room's reachable floor in one piece with its doorways,
   and leaves every object of the room seen from some reachable pose; an object that finds no
   such place after PLACEMENT_TRIES candidates is left out.
+- Things on furniture (EQA's "on" and "above"): once every room is furnished, a second pass with
+  its own random stream gives some pieces of furniture (SUPPORT_CHANCES, by class) a smaller
+  thing (THINGS_ON_FURNITURE) standing on its top, or hung on the wall over it, ON_WALL_GAP above
+  its top: never both, so that each has at most one thing on or over it. Their
+  sizes are their class's scaled by SMALL_SIZES (a tabletop set, a bookshelf speaker, a potted
+  plant), never wider or deeper than the furniture under them; a hung thing keeps its back to the
+  wall. They take no floor, so the floor and the furniture on it are the same with or without
+  them, and they are kept only where some reachable pose of their room sees them. Each is listed
+  after the floor's objects, with `support`, the object it stands on or hangs over.
 - Reachable floor: the cells inside the rooms and in the doorways, except those within
   FLOOR_CLEARANCE of an object's footprint (as in the kitchens), so objects never overlap it.
 - Door frames: each doorway is framed (two jambs and a lintel, `door_frame_parts`) so that it is
@@ -166,6 +175,23 @@ ROOM_FURNITURE: dict[str, tuple[tuple[str, float, int], ...]] = {
             ("table", 0.2, 1), ("loudspeaker", 0.2, 1), ("chair", 0.2, 1), ("plant", 0.2, 1)),
     "balcony": (("table", 0.3, 1), ("chair", 0.6, 2), ("washer", 0.05, 1), ("plant", 0.3, 2)),
 }
+#: the smaller things that stand on furniture or hang on the wall over it, one drawn uniformly
+THINGS_ON_FURNITURE: tuple[str, ...] = ("television", "loudspeaker", "plant")
+#: class -> (chance that a thing stands on its top, chance that one hangs on the wall over it), one
+#: draw for both; the chances are ours, set so that no class dominates what things stand on
+SUPPORT_CHANCES: dict[str, tuple[float, float]] = {
+    "tv_stand": (0.5, 0.4), "dresser": (0.5, 0.4), "desk": (0.5, 0.3), "fireplace": (0.4, 0.5),
+    "table": (0.3, 0.0), "shoes_cabinet": (0.6, 0.0), "sofa": (0.0, 0.15), "bed": (0.0, 0.3),
+}
+ON_WALL_GAP = (0.3, 0.5)  # metres from the furniture's top to the bottom of what hangs over it
+HIGHEST_TOP = 2.4  # metres: what hangs on a wall ends this far up at most (the ceiling is at 2.7)
+#: class -> its size on or over furniture, as a fraction of its floor size per axis (OBJECT_SIZES);
+#: a hung television is its screen alone, hence thinner and shorter than one standing on its foot
+SMALL_SIZES: dict[tuple[str, bool], tuple[float, float, float]] = {
+    ("television", False): (0.6, 0.6, 0.45), ("television", True): (0.9, 0.3, 0.45),
+    ("loudspeaker", False): (0.7, 0.7, 0.35), ("loudspeaker", True): (0.7, 0.7, 0.35),
+    ("plant", False): (0.6, 0.6, 0.4), ("plant", True): (0.6, 0.6, 0.4),
+}
 #: floor RGB of each room type (wood, tiles, concrete, rubber, stone), drawn 10% lighter or darker
 FLOOR_RGB: dict[str, tuple[float, float, float]] = {
     "living room": (0.55, 0.4, 0.27), "kitchen": (0.78, 0.76, 0.7), "dining room": (0.5, 0.35, 0.22),
@@ -210,9 +236,11 @@ class HouseObject:
     object_type: str  # one of OBJECT_CLASSES
     colour: str  # one of COLOURS
     room: str  # the room id it stands in
-    box_min: tuple[float, float, float]  # its box, world frame; it stands on the floor (y = 0)
+    box_min: tuple[float, float, float]  # its box, world frame (y = 0: it stands on the floor)
     box_max: tuple[float, float, float]
     facing: int  # rotation its front faces (0: +z, 90: +x, 180: -z, 270: -x)
+    support: str | None = None  # the object it stands on or hangs over; None: it stands on the floor
+    mounted: bool = False  # hung on the wall over `support` rather than standing on it
 
     @property
     def center(self) -> tuple[float, float, float]:
@@ -368,6 +396,8 @@ def _generate(split: str, index: int) -> HouseLayout:
     furnisher = _Furnisher(rooms, doorways)
     for room in rooms:
         furnisher.furnish(rng, room)
+    # Its own stream, so that what stands on the furniture leaves the floor as it was drawn.
+    furnisher.dress(np.random.default_rng([zlib.crc32(b"house things"), zlib.crc32(split.encode()), index]))
     floor = np.array(sorted(furnisher.reachable), dtype=np.float64) * GRID_SIZE
     receptacles = _receptacles(floor, rooms, doorways, furnisher.objects)
     return HouseLayout(house_name(split, index), floor, receptacles,
@@ -543,6 +573,38 @@ class _Furnisher:
             self.objects.append(obj)
             self.reachable -= _blocked(footprint)
             return
+
+    def dress(self, rng: np.random.Generator) -> None:
+        """Put a thing on or over some of the furniture placed so far (see the module's docstring)."""
+        for support in list(self.objects):
+            on_top, on_wall = SUPPORT_CHANCES.get(support.object_type, (0.0, 0.0))
+            draw = rng.random()
+            if draw < on_top + on_wall:
+                self._place_on(rng, support, str(rng.choice(THINGS_ON_FURNITURE)), mounted=draw >= on_top)
+
+    def _place_on(self, rng: np.random.Generator, support: HouseObject, object_type: str, mounted: bool) -> None:
+        jitter = rng.uniform(1 - SIZE_JITTER, 1 + SIZE_JITTER, 3)
+        width, depth, height = np.array(OBJECT_SIZES[object_type]) * SMALL_SIZES[object_type, mounted] * jitter
+        colour = str(rng.choice(CLASS_COLOURS[object_type]))
+        # the support's extents across and along its facing
+        across, along = (support.size[2], support.size[0]) if support.facing in (90, 270) else support.size[::2]
+        width, depth = min(width, across), min(depth, along)
+        shift = rng.uniform(-(across - width) / 2, (across - width) / 2)
+        back = -(along - depth) / 2 if mounted else 0.0  # a hung thing's back is the wall
+        bottom = support.box_max[1] + (rng.uniform(*ON_WALL_GAP) if mounted else 0.0)
+        if bottom + height > HIGHEST_TOP:
+            return
+        dx, dz = DIRECTIONS[support.facing]
+        x = support.center[0] + dz * shift + dx * back
+        z = support.center[2] + dx * shift + dz * back
+        x0, z0, x1, z1 = _rounded(_oriented(x, z, width, depth, support.facing))
+        number = self._counts.get(object_type, 0) + 1
+        obj = HouseObject(f"{object_type}|{number}", object_type, colour, support.room, (x0, round(bottom, 4), z0),
+                          (x1, round(bottom + height, 4), z1), support.facing, support.object_id, mounted)
+        if not _seen_from({c for c in self._room_cells[support.room] if c in self.reachable}, obj):
+            return
+        self._counts[object_type] = number
+        self.objects.append(obj)
 
     def _approaches(self, room: Room) -> list[tuple[float, float, float, float]]:
         """The floor before each of the room's doorways that objects keep clear of."""

@@ -13,7 +13,7 @@ box in its own frame (lateral, depth from the back to the front, height), so a p
 the object's drawn size and the layout's box bounds the whole object. A part is drawn in the
 object's colour ("body"), a darker shade of it ("shade": seams, screens, cushions) or a fixed
 accent (ACCENT_RGB: mattress, keys, handles, wheels, foliage), so the body colour is the one a
-question about the object's colour means. Each door frame is a body `d<k>` (k: the doorway's
+question about the object's colour means (MOUNTED_SHAPES: the same classes hung on a wall). Each door frame is a body `d<k>` (k: the doorway's
 number in its id, "doorway|k"). The result is a hiprl.sim.model.RoomModel whose receptacle
 instances are the layout's receptacles, in order (the objects, then the door frames), and which
 has no mechanisms and no small-object pool.
@@ -135,6 +135,14 @@ SHAPES: dict[str, tuple[tuple[str, Box, str], ...]] = {
     "water_dispenser": (("box", (0.1, 0.1, 0, 0.9, 0.9, 0.72), "body"), ("cylinder", (0.2, 0.2, 0.72, 0.8, 0.8, 1), "glass")),
 }
 
+#: class -> parts of one hung on a wall (HouseObject.mounted), where they differ from SHAPES: a
+#: television is its screen alone, a plant stands on a small shelf.
+MOUNTED_SHAPES: dict[str, tuple[tuple[str, Box, str], ...]] = {
+    "television": (("box", (0, 0, 0, 1, 0.75, 1), "body"), ("box", (0.04, 0.75, 0.06, 0.96, 0.8, 0.94), "shade")),
+    "plant": (("box", (0, 0, 0, 1, 1, 0.05), "dark"), ("cylinder", (0.25, 0.25, 0.05, 0.75, 0.75, 0.38), "body"),
+              ("ellipsoid", (0.05, 0.05, 0.33, 0.95, 0.95, 1), "leaf")),
+}
+
 
 def build_house_model(layout: HouseLayout) -> RoomModel:
     root = mjcf.RootElement(model=layout.scene)
@@ -211,7 +219,8 @@ def _object(world, body_name: str, obj: HouseObject):
     body = world.add("body", name=body_name, pos=to_mj(obj.center), euler=(0, 0, -math.radians(obj.facing)))
     body_rgb = np.array(COLOUR_RGB[obj.colour])
     shade = body_rgb * SHADE + (SHADE_LIFT if body_rgb.mean() < 0.2 else 0.0)
-    for kind, fractions, finish in SHAPES[obj.object_type]:
+    parts = MOUNTED_SHAPES.get(obj.object_type) if obj.mounted else None
+    for kind, fractions, finish in parts or SHAPES[obj.object_type]:
         lo = (np.array(fractions[:3]) - 0.5) * extent
         hi = (np.array(fractions[3:]) - 0.5) * extent
         centre, half = (lo + hi) / 2, np.maximum((hi - lo) / 2, 1e-3)

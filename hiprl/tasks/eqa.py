@@ -14,15 +14,17 @@ Question types and templates (EQA V1's; object classes are spoken with spaces fo
 - location: "what room is the <object> located in?"  answer: a room type;
 - color: "what color is the <object>?"  answer: a colour name;
 - color_room: "what color is the <object> in the <room>?"  answer: a colour name;
-- relate: "what is next to the <object> in the <room>?"  answer: an object class.
-Of EQA's prepositions only "next to" is asked: every object of a house stands on the floor, so
-nothing is on, above, below or under anything and those questions would have no honest answer.
-Two objects of a room are next to each other when their footprints are at most NEXT_TO_GAP apart.
+- relate: "what is <relation> the <object> in the <room>?"  answer: an object class, for EQA's
+  prepositions of place (RELATIONS), as EQA's engine tells them apart: X is "on" Y when X's
+  footprint overlaps Y's and X's bottom is at most ON_GAP over Y's top, and then Y is "below" X;
+  X is "above" Y when it is higher than that over Y (a thing hung on the wall over a sofa), and
+  then Y is "under" X; two objects standing on the floor of one room are "next to" each other
+  when their footprints are at most NEXT_TO_GAP apart.
 
 Which questions a house yields (EQA V1's rules): a question names one object. For location and
 color its class occurs once in the house; for color_room and relate the room type names one room
 (among the rooms holding objects, which is what the simulator's metadata can tell) and the class
-occurs once in it; a relate question needs exactly one object next to its subject. Per-type
+occurs once in it; a relate question needs exactly one object so related to its subject. Per-type
 BLACKLISTS drop classes whose question would say nothing: the location of a class that only one
 room type holds (ROOM_FURNITURE) and the colour of a class whose colour the class fixes or whose
 look is dominated by a fixed colour (a plant's foliage). Then the entropy filter, over the
@@ -67,7 +69,7 @@ from hiprl.tasks import splits
 
 QUESTION_TYPES: tuple[str, ...] = ("location", "color", "color_room", "relate")
 ROOM_QUESTION_TYPES = frozenset({"color_room", "relate"})  # the types that name a room
-RELATIONS: tuple[str, ...] = ("next to",)
+RELATIONS: tuple[str, ...] = ("next to", "on", "below", "above", "under")
 TEMPLATES: dict[str, str] = {
     "location": "what room is the {object} located in?",
     "color": "what color is the {object}?",
@@ -81,6 +83,7 @@ ANSWERS: dict[str, tuple[str, ...]] = {
 ANSWER_VOCABULARY: tuple[str, ...] = COLOURS + ROOM_TYPES + OBJECT_CLASSES
 
 NEXT_TO_GAP = 0.25  # metres between two footprints; one grid step, so no agent fits between
+ON_GAP = 0.05  # metres from a top to the bottom of a thing over it that still rests on it
 
 
 def _room_types_holding(object_class: str) -> set[str]:
@@ -193,7 +196,29 @@ def _check(question: EQAQuestion) -> None:
 def _next_to(a: _Item, b: _Item) -> bool:
     gap_x = max(a.box_min[0] - b.box_max[0], b.box_min[0] - a.box_max[0], 0.0)
     gap_z = max(a.box_min[2] - b.box_max[2], b.box_min[2] - a.box_max[2], 0.0)
-    return a.room == b.room and a is not b and math.hypot(gap_x, gap_z) <= NEXT_TO_GAP
+    on_floor = a.box_min[1] <= ON_GAP and b.box_min[1] <= ON_GAP
+    return on_floor and a.room == b.room and math.hypot(gap_x, gap_z) <= NEXT_TO_GAP
+
+
+def _height_over(upper: _Item, lower: _Item) -> float | None:
+    """How far upper's bottom is over lower's top, where upper stands or hangs over lower (their
+    footprints overlap, upper no lower than lower's top); None where it does not."""
+    overlap = all(upper.box_min[k] < lower.box_max[k] and lower.box_min[k] < upper.box_max[k] for k in (0, 2))
+    height = upper.box_min[1] - lower.box_max[1]
+    return height if overlap and height >= 0.0 and upper.room == lower.room else None
+
+
+def _relates(relation: str, subject: _Item, other: _Item) -> bool:
+    """Whether `other` is a thing "what is <relation> the <subject>?" asks for."""
+    if other is subject:
+        return False
+    if relation == "next to":
+        return _next_to(subject, other)
+    upper, lower = (other, subject) if relation in ("on", "above") else (subject, other)
+    height = _height_over(upper, lower)
+    if height is None:
+        return False
+    return height <= ON_GAP if relation in ("on", "below") else height > ON_GAP
 
 
 def _subject(question: EQAQuestion, items: Sequence[_Item], scene: str) -> _Item:
@@ -222,7 +247,7 @@ def _answer(question: EQAQuestion, subject: _Item, items: Sequence[_Item], scene
         return subject.room_type
     if question.type in ("color", "color_room"):
         return subject.colour
-    neighbours = [i for i in items if _next_to(subject, i)]
+    neighbours = [i for i in items if _relates(question.relation, subject, i)]
     if len(neighbours) != 1:
         raise UnanswerableQuestion(f"{len(neighbours)} objects, not one, are {question.relation} "
                                    f"{subject.object_id} in {scene}")
@@ -310,8 +335,8 @@ def _possible_questions(items: Iterable[_Item]) -> list[EQAQuestion]:
     found = set()
     for item in items:
         found |= {EQAQuestion("location", item.object_type), EQAQuestion("color", item.object_type),
-                  EQAQuestion("color_room", item.object_type, item.room_type),
-                  EQAQuestion("relate", item.object_type, item.room_type, "next to")}
+                  EQAQuestion("color_room", item.object_type, item.room_type)}
+        found |= {EQAQuestion("relate", item.object_type, item.room_type, relation) for relation in RELATIONS}
     return sorted((q for q in found if q.object not in BLACKLISTS[q.type]), key=lambda q: q.text)
 
 

@@ -1,4 +1,5 @@
 import numpy as np
+import pytest
 
 from hiprl.controllers import answer
 from hiprl.knowledge import Box3D, Goal, GridFrame, KnowledgeState
@@ -51,7 +52,7 @@ def house_knowledge(*furniture: tuple[str, tuple[float, float]]):
 def test_eqa_relate_names_the_nearest_furniture_not_a_doorway():
     view = house_knowledge(("sofa", (2.0, 2.0)), ("doorway", (2.6, 2.0)), ("table", (2.8, 2.0)),
                            ("plant", (5.0, 5.0)))
-    assert answer(view, Goal("eqa", "sofa", asks="relate")) == "table"
+    assert answer(view, Goal("eqa", "sofa", asks="relate", relation="next to")) == "table"
 
 
 def test_eqa_location_is_the_room_type_its_neighbours_point_to():
@@ -71,5 +72,39 @@ def test_eqa_names_the_subject_in_the_room_the_question_names():
     """Two sofas: "the sofa in the bedroom" is the one among bedroom furniture."""
     view = house_knowledge(("sofa", (1.0, 1.0)), ("television", (1.8, 1.0)), ("fireplace", (1.0, 2.0)),
                            ("sofa", (7.0, 7.0)), ("bed", (6.0, 7.0)), ("wardrobe_cabinet", (7.0, 6.0)))
-    assert answer(view, Goal("eqa", "sofa", asks="relate", room="bedroom")) == "bed"
-    assert answer(view, Goal("eqa", "sofa", asks="relate", room="living room")) == "television"
+    assert answer(view, Goal("eqa", "sofa", asks="relate", room="bedroom", relation="next to")) == "bed"
+    assert answer(view, Goal("eqa", "sofa", asks="relate", room="living room", relation="next to")) == "television"
+
+
+def stacked_knowledge(*boxes: tuple[str, tuple[float, float, float], tuple[float, float, float]]):
+    """Knowledge of furniture with the given boxes (class, min, max), as rough as boxes from depth."""
+    knowledge = KnowledgeState(GridFrame.around(np.array([[0.0, 0.0], [8.0, 8.0]])))
+    detections = knowledge.claim_detections()
+    for cls, lo, hi in boxes:
+        detections.add_receptacle(cls, Box3D(lo, hi), 1.0, None, False, None)
+    return knowledge.view
+
+
+def relate(view, subject: str, relation: str):
+    return answer(view, Goal("eqa", subject, asks="relate", relation=relation))
+
+
+def test_eqa_relate_tells_on_and_below_from_above_and_under():
+    """A plant on a tv stand, a television hung on the wall over a sofa, a table beside the sofa."""
+    view = stacked_knowledge(
+        ("tv_stand", (1.0, 0.0, 1.0), (2.4, 0.5, 1.45)), ("plant", (1.4, 0.56, 1.05), (1.7, 1.0, 1.35)),
+        ("sofa", (4.0, 0.02, 1.0), (6.0, 0.85, 1.9)), ("television", (4.5, 1.25, 1.0), (5.5, 1.85, 1.12)),
+        ("table", (6.1, 0.0, 1.0), (6.9, 0.75, 1.8)))
+    assert relate(view, "tv_stand", "on") == "plant" and relate(view, "tv_stand", "above") is None
+    assert relate(view, "plant", "below") == "tv_stand" and relate(view, "plant", "under") is None
+    assert relate(view, "sofa", "above") == "television" and relate(view, "sofa", "on") is None
+    assert relate(view, "television", "under") == "sofa" and relate(view, "television", "below") is None
+    # next to: furniture on the floor only, never what stands over or under the subject
+    assert relate(view, "sofa", "next to") == "table"
+    assert relate(view, "tv_stand", "next to") == "sofa"
+
+
+def test_eqa_relate_refuses_a_relation_it_does_not_know():
+    view = stacked_knowledge(("sofa", (4.0, 0.0, 1.0), (6.0, 0.85, 1.9)))
+    with pytest.raises(ValueError, match="unknown EQA relation 'behind'"):
+        relate(view, "sofa", "behind")

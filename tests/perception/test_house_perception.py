@@ -274,7 +274,8 @@ def test_learned_detections_in_a_house_are_named_sized_and_coloured_as_the_gt_de
     sim, view = looking_view(TRAIN_HOUSES[0])
     with sim:
         intrinsics = sim.intrinsics
-    detector = LearnedDetector(str(house_weights), vocabulary=EQA, min_score=0.0)
+    # the GT detector's pixel floor, so that a small thing on furniture is kept by both or neither
+    detector = LearnedDetector(str(house_weights), vocabulary=EQA, min_score=0.0, min_receptacle_pixels=4)
     detector.network = PerfectNetwork(view)
     mine = sorted(detector.detect(view, intrinsics), key=lambda d: (d.object_class, d.box.min))
     truth = sorted(GroundTruthDetector().detect(view, intrinsics), key=lambda d: (d.object_class, d.box.min))

@@ -3,6 +3,7 @@ door frames and receptacles."""
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 from collections import deque
 
@@ -17,12 +18,16 @@ from hiprl.sim.house_layout import (
     DOOR_WIDTH,
     EQA_START_ACTIONS,
     FLOOR_CLEARANCE,
+    HIGHEST_TOP,
     HOUSE_SPLITS,
     MAX_ROOMS,
     MIN_ROOMS,
     OBJECT_CLASSES,
+    ON_WALL_GAP,
     ROOM_FURNITURE,
     ROOM_TYPES,
+    SUPPORT_CHANCES,
+    THINGS_ON_FURNITURE,
     WALL_THICKNESS,
     door_frame_parts,
     generate_house,
@@ -37,11 +42,13 @@ from hiprl.sim.types import CAMERA_HEIGHT, GRID_SIZE, HORIZONS, AgentPose
 SAMPLE = range(30)  # the first 30 training houses hold every room count from 2 to 8
 #: sha256 (first 16 hex digits) of the reprs of (objects, reachable cells, doorways, rooms) of a few
 #: houses, as generated before doorways were framed and receptacles listed, which changed neither
+#: (the objects digested as their fields up to `facing`, since things on furniture came with two
+#: fields more; the floor's objects alone are digested now)
 BEFORE_FRAMES: dict[str, tuple[str, str, str, str]] = {
-    "house-train-0": ("8d36e3588af3d1da", "a46d0b5bc31d6dcd", "81e447a8f793dc65", "5c7a72f8ee6348f5"),
-    "house-train-7": ("3d3ce8ef5ddad9a9", "c02d487127435c9b", "c03ad2be0b6f508a", "f16b838eee28891e"),
-    "house-train-12": ("a1580f36900f91c8", "f5c41199864a30c0", "6c1066b7211e00e8", "8967bf9665aebbde"),
-    "house-unseen-3": ("f0bc00cf24cb6c8f", "334162827d083844", "7835387fd4c69927", "b851b5b992e134b9"),
+    "house-train-0": ("b22162288f45f449", "a46d0b5bc31d6dcd", "81e447a8f793dc65", "5c7a72f8ee6348f5"),
+    "house-train-7": ("8f7750d32df77f0b", "c02d487127435c9b", "c03ad2be0b6f508a", "f16b838eee28891e"),
+    "house-train-12": ("9e68325a6fe2a0dc", "f5c41199864a30c0", "6c1066b7211e00e8", "8967bf9665aebbde"),
+    "house-unseen-3": ("785ba68b8466be77", "334162827d083844", "7835387fd4c69927", "b851b5b992e134b9"),
 }
 
 
@@ -121,10 +128,42 @@ def test_objects_classes_colours_and_rooms(houses):
             room = house.room(obj.room)
             assert obj.object_type in OBJECT_CLASSES and obj.colour in COLOURS
             assert obj.colour in CLASS_COLOURS[obj.object_type]
-            assert obj.object_type in {entry[0] for entry in ROOM_FURNITURE[room.room_type]}
             lo, hi = np.array(obj.box_min), np.array(obj.box_max)
-            assert (hi > lo).all() and lo[1] == pytest.approx(0.0, abs=1e-9)
-            assert room.contains(lo[0], lo[2]) and room.contains(hi[0], hi[2])
+            assert (hi > lo).all() and room.contains(lo[0], lo[2]) and room.contains(hi[0], hi[2])
+            if obj.support is None:
+                assert obj.object_type in {entry[0] for entry in ROOM_FURNITURE[room.room_type]}
+                assert lo[1] == pytest.approx(0.0, abs=1e-9) and not obj.mounted
+
+
+def test_things_stand_on_furniture_or_hang_over_it(houses):
+    """A thing on furniture stands on its top or hangs on the wall over it, inside its footprint,
+    one at most a piece; the furniture stands on the floor of the same room."""
+    kinds = set()
+    for house in houses:
+        things = [obj for obj in house.objects if obj.support is not None]
+        assert house.objects[len(house.objects) - len(things):] == tuple(things)  # listed after the floor's
+        assert len({obj.support for obj in things}) == len(things)
+        for obj in things:
+            support = house.object(obj.support)
+            assert obj.object_type in THINGS_ON_FURNITURE and support.support is None
+            assert obj.room == support.room and obj.facing == support.facing
+            assert SUPPORT_CHANCES[support.object_type][obj.mounted] > 0
+            lo, hi, below_lo, below_hi = map(np.array, (obj.box_min, obj.box_max, support.box_min, support.box_max))
+            assert (lo[[0, 2]] >= below_lo[[0, 2]] - 1e-6).all() and (hi[[0, 2]] <= below_hi[[0, 2]] + 1e-6).all()
+            height = lo[1] - below_hi[1]
+            if obj.mounted:
+                assert ON_WALL_GAP[0] - 1e-6 <= height <= ON_WALL_GAP[1] + 1e-6 and hi[1] <= HIGHEST_TOP
+            else:
+                assert height == pytest.approx(0.0, abs=1e-9)
+            kinds.add((obj.object_type, obj.mounted))
+    assert kinds == {(cls, mounted) for cls in THINGS_ON_FURNITURE for mounted in (False, True)}
+
+
+def test_every_thing_on_furniture_is_seen_from_its_room(houses):
+    for house in houses[:10]:
+        for obj in house.objects:
+            if obj.support is not None:
+                assert viewing_poses(house, obj.object_id), (house.scene, obj.object_id)
 
 
 def test_objects_keep_off_the_reachable_floor_and_each_other(houses):
@@ -133,8 +172,8 @@ def test_objects_keep_off_the_reachable_floor_and_each_other(houses):
         gap = np.maximum(np.maximum(boxes[None, :, [0, 2]] - house.floor[:, None], house.floor[:, None] - boxes[None, :, [3, 5]]), 0)
         assert np.hypot(gap[..., 0], gap[..., 1]).min() >= FLOOR_CLEARANCE - 1e-6, house.scene
         for i, a in enumerate(boxes):
-            for b in boxes[i + 1:]:
-                assert not (a[0] < b[3] and b[0] < a[3] and a[2] < b[5] and b[2] < a[5]), house.scene
+            for b in boxes[i + 1:]:  # no two boxes share a point inside both (a thing on furniture touches its top)
+                assert not (a[:3] < b[3:]).all() or not (b[:3] < a[3:]).all(), house.scene
 
 
 def test_houses_hold_what_eqa_asks_about(houses):
@@ -181,10 +220,11 @@ def _digest(value) -> str:
 
 
 @pytest.mark.parametrize("name", sorted(BEFORE_FRAMES))
-def test_frames_and_receptacles_leave_the_houses_as_they_were(name):
+def test_frames_receptacles_and_things_on_furniture_leave_the_floor_as_it_was(name):
     house = load_house(name)
     cells = np.round(house.floor / GRID_SIZE).astype(int).tolist()
-    assert tuple(map(_digest, (house.objects, cells, house.doorways, house.rooms))) == BEFORE_FRAMES[name]
+    floor_objects = tuple(dataclasses.astuple(obj)[:7] for obj in house.objects if obj.support is None)
+    assert tuple(map(_digest, (floor_objects, cells, house.doorways, house.rooms))) == BEFORE_FRAMES[name]
 
 
 def test_door_frames_stand_off_the_reachable_floor_and_the_objects(houses):

@@ -88,9 +88,29 @@ def test_answers_are_the_houses_truth(unseen_asked):
         elif question.type in ("color", "color_room"):
             assert asked.answer == subject.colour
         else:
-            near = [o for o in house.objects if o.room == subject.room and o is not subject
-                    and footprint_gap(o, subject) <= NEXT_TO_GAP]
-            assert [o.object_type for o in near] == [asked.answer]
+            assert [o.object_type for o in related(house, subject, question.relation)] == [asked.answer]
+
+
+def related(house, subject, relation: str) -> list:
+    """What a relate question asks for, read off how the houses were built (each thing's
+    `support`), not off the boxes as the questions read it."""
+    if relation == "next to":
+        return [o for o in house.objects if o.room == subject.room and o is not subject and o.support is None
+                and subject.support is None and footprint_gap(o, subject) <= NEXT_TO_GAP]
+    if relation in ("on", "above"):
+        return [o for o in house.objects if o.support == subject.object_id and o.mounted == (relation == "above")]
+    hanging = relation == "under"
+    return [house.object(subject.support)] if subject.support and subject.mounted == hanging else []
+
+
+@pytest.mark.slow
+def test_every_preposition_is_asked_and_kept(unseen_episodes):
+    """Things on furniture and hung over it give on, below, above and under questions that the
+    entropy filter keeps, beside next to's."""
+    kept = {episode.relation for episode in unseen_episodes if episode.type == "relate"}
+    assert kept == set(eqa.RELATIONS)
+    assert parse_question("what is under the television in the living room?") == EQAQuestion(
+        "relate", "television", "living room", "under")
 
 
 def test_answers_from_the_simulators_metadata_agree(unseen_asked, metadata):
