@@ -10,9 +10,10 @@ one), then one the agent looked at, then the first seen:
 - color, color_room: the colour namer's name for the colour feature of the subject's
   pixels (hiprl.perception.colour), from the view that showed the most of it;
 - relate: the class of the known piece of furniture so related to the subject. "next to":
-  of the furniture standing on the floor (its box starting at most FLOOR_LEVEL up) that does
-  not stand over or under the subject, the one whose box comes nearest the subject's on the
-  floor plane; "on" / "above": of the furniture whose box overlaps the subject's on the floor
+  of the furniture that does not stand or hang over other furniture (its box over another's
+  footprint, starting no lower than RESTING_GAP under that one's top: a thing on furniture),
+  the one whose box comes nearest the subject's on the floor plane; "on" / "above": of the
+  furniture whose box overlaps the subject's on the floor
   plane and starts over its top, the one resting on it (its bottom within RESTING_GAP of the
   subject's top) / the lowest of those higher than that; "below" / "under" the same with the
   subject over the furniture;
@@ -41,7 +42,6 @@ from hiprl.sim.house_layout import ROOM_FURNITURE, ROOM_TYPES
 MAX_COUNT = 3  # IQUAD's counting answers are 0..3
 ROOM_RADIUS = 3.0  # metres from the subject's box: about a room's half-width
 UNLIKELY = 0.02  # the chance given a class a room type never holds (a stray record, a wide radius)
-FLOOR_LEVEL = 0.3  # metres: a box starting no higher stands on the floor (things on furniture start higher)
 RESTING_GAP = 0.15  # metres between a top and a bottom that still rest on each other (boxes from depth are rough)
 
 Answer = bool | int | str
@@ -78,7 +78,7 @@ def eqa_answer(view: KnowledgeView, goal: Goal) -> str | None:
         colour = subject.record.colour
         return None if colour is None else ColourNamer.load().name(colour)
     if goal.asks == "relate":
-        related = _related(goal.relation, subject, others)
+        related = _related(goal.relation, subject, others, furniture)
         return None if related is None else related.receptacle_class
     if goal.asks == "location":
         return room_of(subject, furniture, regions)
@@ -119,12 +119,13 @@ def _room_chances() -> dict[str, dict[str, float]]:
     return {room_type: {c: max(p, UNLIKELY) for c, p, _ in ROOM_FURNITURE[room_type]} for room_type in ROOM_TYPES}
 
 
-def _related(relation: str | None, subject: KnownReceptacle, others: list[KnownReceptacle]) -> KnownReceptacle | None:
+def _related(relation: str | None, subject: KnownReceptacle, others: list[KnownReceptacle],
+             furniture: list[KnownReceptacle]) -> KnownReceptacle | None:
     """The known furniture that best answers "what is <relation> the <subject>?" (see the module's
     docstring), None where none does."""
     lo, hi = subject.record.box.min, subject.record.box.max
     if relation == "next to":
-        standing = [k for k in others if k.record.box.min[1] <= FLOOR_LEVEL and not _overlapping(subject, k)]
+        standing = [k for k in others if not _over_furniture(k, furniture)]
         return min(standing, key=lambda k: _floor_gap(subject, k), default=None)
     if relation in ("on", "above"):  # furniture over the subject: how far its bottom is over the subject's top
         heights = [(k.record.box.min[1] - hi[1], k) for k in others if _overlapping(subject, k)]
@@ -137,6 +138,13 @@ def _related(relation: str | None, subject: KnownReceptacle, others: list[KnownR
     else:
         resting = [(height, k) for height, k in heights if height > RESTING_GAP]
     return min(resting, key=lambda pair: pair[0], default=(None, None))[1]
+
+
+def _over_furniture(known: KnownReceptacle, furniture: list[KnownReceptacle]) -> bool:
+    """Whether a record stands or hangs over another's top: a thing on furniture. Its bottom is what
+    tells, not its height from the floor: a record of furniture seen only from above starts high."""
+    return any(other.record_id != known.record_id and _overlapping(known, other)
+               and known.record.box.min[1] >= other.record.box.max[1] - RESTING_GAP for other in furniture)
 
 
 def _overlapping(a: KnownReceptacle, b: KnownReceptacle) -> bool:

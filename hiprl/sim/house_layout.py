@@ -591,7 +591,7 @@ class _Furnisher:
         width, depth = min(width, across), min(depth, along)
         shift = rng.uniform(-(across - width) / 2, (across - width) / 2)
         back = -(along - depth) / 2 if mounted else 0.0  # a hung thing's back is the wall
-        bottom = support.box_max[1] + (rng.uniform(*ON_WALL_GAP) if mounted else 0.0)
+        bottom = support.box_max[1] + (float(rng.uniform(*ON_WALL_GAP)) if mounted else 0.0)
         if bottom + height > HIGHEST_TOP:
             return
         dx, dz = DIRECTIONS[support.facing]
@@ -600,7 +600,7 @@ class _Furnisher:
         x0, z0, x1, z1 = _rounded(_oriented(x, z, width, depth, support.facing))
         number = self._counts.get(object_type, 0) + 1
         obj = HouseObject(f"{object_type}|{number}", object_type, colour, support.room, (x0, round(bottom, 4), z0),
-                          (x1, round(bottom + height, 4), z1), support.facing, support.object_id, mounted)
+                          (x1, round(bottom + float(height), 4), z1), support.facing, support.object_id, mounted)
         if not _seen_from({c for c in self._room_cells[support.room] if c in self.reachable}, obj):
             return
         self._counts[object_type] = number

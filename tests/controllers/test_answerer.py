@@ -90,18 +90,21 @@ def relate(view, subject: str, relation: str):
 
 
 def test_eqa_relate_tells_on_and_below_from_above_and_under():
-    """A plant on a tv stand, a television hung on the wall over a sofa, a table beside the sofa."""
+    """A plant on a tv stand, a television hung on the wall over a sofa, a table beside the sofa and
+    an ottoman on the sofa's other side, seen only from above (its box starts 0.3 m up)."""
     view = stacked_knowledge(
         ("tv_stand", (1.0, 0.0, 1.0), (2.4, 0.5, 1.45)), ("plant", (1.4, 0.56, 1.05), (1.7, 1.0, 1.35)),
         ("sofa", (4.0, 0.02, 1.0), (6.0, 0.85, 1.9)), ("television", (4.5, 1.25, 1.0), (5.5, 1.85, 1.12)),
-        ("table", (6.1, 0.0, 1.0), (6.9, 0.75, 1.8)))
+        ("table", (6.1, 0.0, 1.0), (6.9, 0.75, 1.8)), ("ottoman", (3.35, 0.3, 1.2), (3.95, 0.45, 1.8)))
     assert relate(view, "tv_stand", "on") == "plant" and relate(view, "tv_stand", "above") is None
     assert relate(view, "plant", "below") == "tv_stand" and relate(view, "plant", "under") is None
     assert relate(view, "sofa", "above") == "television" and relate(view, "sofa", "on") is None
     assert relate(view, "television", "under") == "sofa" and relate(view, "television", "below") is None
-    # next to: furniture on the floor only, never what stands over or under the subject
-    assert relate(view, "sofa", "next to") == "table"
-    assert relate(view, "tv_stand", "next to") == "sofa"
+    # next to: never a thing on or over furniture (the plant is nearest the tv stand, the
+    # television the sofa), but furniture seen only from above is still furniture
+    assert relate(view, "sofa", "next to") == "ottoman"
+    assert relate(view, "tv_stand", "next to") == "ottoman"
+    assert relate(view, "table", "next to") == "sofa"
 
 
 def test_eqa_relate_refuses_a_relation_it_does_not_know():
