@@ -37,7 +37,7 @@ import numpy as np
 from hiprl.knowledge import Goal, KnowledgeView, KnownReceptacle, RoomRegions
 from hiprl.ontology import DOORWAY
 from hiprl.perception.colour import ColourNamer
-from hiprl.sim.house_layout import ROOM_FURNITURE, ROOM_TYPES
+from hiprl.sim.house_layout import ROOM_FURNITURE, ROOM_TYPES, SUPPORT_CHANCES, THINGS_ON_FURNITURE
 
 MAX_COUNT = 3  # IQUAD's counting answers are 0..3
 ROOM_RADIUS = 3.0  # metres from the subject's box: about a room's half-width
@@ -116,7 +116,17 @@ def most_likely_room(subject_class: str, nearby_classes: list[str]) -> str:
 
 @cache
 def _room_chances() -> dict[str, dict[str, float]]:
-    return {room_type: {c: max(p, UNLIKELY) for c, p, _ in ROOM_FURNITURE[room_type]} for room_type in ROOM_TYPES}
+    """Each room type's chance of holding each class: on its floor (ROOM_FURNITURE), or standing on
+    or hung over a piece of its furniture (SUPPORT_CHANCES, one of THINGS_ON_FURNITURE each)."""
+    chances = {}
+    for room_type in ROOM_TYPES:
+        absent = {c: 1.0 - p for c, p, _ in ROOM_FURNITURE[room_type]}
+        for support, present, _ in ROOM_FURNITURE[room_type]:
+            dressed = present * sum(SUPPORT_CHANCES.get(support, (0.0, 0.0))) / len(THINGS_ON_FURNITURE)
+            for thing in THINGS_ON_FURNITURE:
+                absent[thing] = absent.get(thing, 1.0) * (1.0 - dressed)
+        chances[room_type] = {c: max(1.0 - a, UNLIKELY) for c, a in absent.items()}
+    return chances
 
 
 def _related(relation: str | None, subject: KnownReceptacle, others: list[KnownReceptacle],
