@@ -2,6 +2,7 @@ import numpy as np
 import pytest
 
 from hiprl.controllers import answer
+from hiprl.controllers.answerer import most_likely_room
 from hiprl.knowledge import Box3D, Goal, GridFrame, KnowledgeState
 
 BOX = Box3D((0.0, 0.0, 0.0), (0.1, 0.1, 0.1))
@@ -111,3 +112,10 @@ def test_eqa_relate_refuses_a_relation_it_does_not_know():
     view = stacked_knowledge(("sofa", (4.0, 0.0, 1.0), (6.0, 0.85, 1.9)))
     with pytest.raises(ValueError, match="unknown EQA relation 'behind'"):
         relate(view, "sofa", "behind")
+
+
+def test_room_statistics_count_what_stands_on_furniture():
+    """A television among a dishwasher and chairs can stand on the kitchen's table; counted as floor
+    furniture alone, televisions would all be the living room's."""
+    assert most_likely_room("television", ["dishwasher", "chair"]) == "kitchen"
+    assert most_likely_room("television", ["sofa", "fireplace"]) == "living room"
