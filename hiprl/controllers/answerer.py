@@ -13,13 +13,13 @@ one), then one the agent looked at, then the first seen:
   of the furniture that does not stand or hang over other furniture (its box over another's
   footprint, starting no lower than RESTING_GAP under that one's top: a thing on furniture),
   the one whose box comes nearest the subject's on the floor plane; "on" / "above": of the
-  furniture whose box overlaps the subject's on the floor
-  plane and starts over its top, the one resting on it (its bottom within RESTING_GAP of the
-  subject's top) / the lowest of those higher than that; "below" / "under" the same with the
-  subject over the furniture;
+  furniture whose box overlaps the subject's on the floor plane and starts over its top, the
+  one resting on it (its bottom within RESTING_GAP of the subject's top) / the lowest of
+  those higher than that; "below" / "under": the same, with the subject over the furniture;
 - location: the room type most probable given the classes of the furniture known in the
   subject's room, by the houses' furniture statistics (each room type's chance of holding
-  each class, hiprl.sim.house_layout.ROOM_FURNITURE), with every room type equally likely
+  each class on its floor or on its furniture, hiprl.sim.house_layout.ROOM_FURNITURE and
+  SUPPORT_CHANCES), with every room type equally likely
   beforehand. The subject's room is its region of the map (hiprl.knowledge.rooms: observed free
   cells split at the known doorways): the furniture of that region, and the furniture within
   ROOM_RADIUS of the subject whose own region is unknown; a subject with no region of its
