@@ -8,8 +8,8 @@ from collections import defaultdict
 from collections.abc import Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
-from typing import Any
 
+from hiprl.sim.interface import Simulator
 from hiprl.sim.types import Action, AgentPose, Observation, StepResult
 
 
@@ -32,7 +32,7 @@ class Actor:
     """Steps a simulator for one episode: counts primitive actions, keeps the
     latest observation, and accumulates wall time by activity."""
 
-    def __init__(self, sim: Any, budget: int):
+    def __init__(self, sim: Simulator, budget: int):
         if budget < 0:
             raise ValueError(f"step budget must be non-negative, got {budget}")
         self.sim = sim

@@ -32,6 +32,7 @@ from hiprl.controllers.scanner import SCAN_HORIZONS, scan_stops
 from hiprl.knowledge import Box3D, DetectionsWriter, Goal, GridFrame, KnowledgeState, KnowledgeView
 from hiprl.perception import DetectionFusion, Detector, GroundTruthDetector, depth_estimator_of
 from hiprl.planning import DOMAIN_PATH, Planner, get_planner, load_domain
+from hiprl.sim.interface import Simulator
 from hiprl.sim.layout import ReceptacleSpec
 from hiprl.tasks.eqa import ANSWERS as EQA_ANSWERS
 
@@ -79,7 +80,7 @@ def _planner(planner: Planner | str) -> Planner:
 class EpisodeControllers:
     """The controllers of one episode, wired to one knowledge state."""
 
-    def __init__(self, sim: Any, episode: Any, detector: Detector, navigation: NavigationConfig,
+    def __init__(self, sim: Simulator, episode: Any, detector: Detector, navigation: NavigationConfig,
                  planner: Planner, domain_text: str, max_steps: int, planner_timeout: float,
                  merge_iou: float, replan_every_step: bool, receptacles_known: bool, prune_problem: bool = True,
                  merge_overlap: float | None = None, search_unseen: bool = True, min_views: int = 1):
@@ -165,7 +166,7 @@ class PlannerOnlyAgent(_PlanningAgent):
     perception: Detector = field(default_factory=GroundTruthDetector)
     navigation: NavigationConfig = field(default_factory=NavigationConfig)
 
-    def run_episode(self, sim: Any, task: Any, episode: Any) -> EpisodeOutcome:
+    def run_episode(self, sim: Simulator, task: Any, episode: Any) -> EpisodeOutcome:
         started = time.perf_counter()
         run = self._episode(sim, episode, self.perception, self.navigation, receptacles_known=False)
         run.observer.look()
@@ -194,7 +195,7 @@ class OracleAgent(_PlanningAgent):
     # the shortest-path estimate l_i, which the greedy one-receptacle-at-a-time search is not.
     search_unseen: bool = False
 
-    def run_episode(self, sim: Any, task: Any, episode: Any) -> EpisodeOutcome:
+    def run_episode(self, sim: Simulator, task: Any, episode: Any) -> EpisodeOutcome:
         started = time.perf_counter()
         run = self._episode(sim, episode, GroundTruthDetector(), NavigationConfig(mode="gt"),
                             receptacles_known=True)
@@ -217,7 +218,7 @@ class RandomAgent:
     steps: int = 20
     seed: int = 0
 
-    def run_episode(self, sim: Any, task: Any, episode: Any) -> EpisodeOutcome:
+    def run_episode(self, sim: Simulator, task: Any, episode: Any) -> EpisodeOutcome:
         started = time.perf_counter()
         rng = random.Random(f"{self.seed}:{episode.scene}:{episode.seed}")
         actor = Actor(sim, self.steps)

@@ -28,6 +28,7 @@ from hiprl.learning.policy import Policy, load_policy, run_episode
 from hiprl.learning.task_interface import task_interface
 from hiprl.perception import Detector, GroundTruthDetector
 from hiprl.planning import Planner, get_planner
+from hiprl.sim.interface import Simulator
 from hiprl.tasks.eqa import EQAEpisode
 from hiprl.tasks.eqa import language_only_answer as eqa_language_only_answer
 
@@ -98,10 +99,10 @@ class _LearnedAgent(_KitchenEpisodeAgent):
             self._policies[task] = load_policy(path, task=task, kind=self.kind, greedy=self.greedy)
         return self._policies[task]
 
-    def environment(self, sim: Any, policy: Policy) -> Any:
+    def environment(self, sim: Simulator, policy: Policy) -> Any:
         raise NotImplementedError
 
-    def run_episode(self, sim: Any, task: Any, episode: Any) -> EpisodeOutcome:
+    def run_episode(self, sim: Simulator, task: Any, episode: Any) -> EpisodeOutcome:
         started = time.perf_counter()
         policy = self.policy(task.name)
         policy.seed = episode.seed
@@ -116,7 +117,7 @@ class HiprlAgent(_LearnedAgent):
     max_hierarchical_steps: int = 40
     kind = "hiprl"
 
-    def environment(self, sim: Any, policy: Policy) -> HierarchicalEnv:
+    def environment(self, sim: Simulator, policy: Policy) -> HierarchicalEnv:
         config = HierarchicalConfig(controllers=policy.actions, max_hierarchical_steps=self.max_hierarchical_steps,
                                     episode=self.episode_config())
         return HierarchicalEnv(lambda scene: sim, self.perception, self.navigation, self.planner, config,
@@ -130,7 +131,7 @@ class LearningOnlyAgent(_LearnedAgent):
     max_steps: int = 500
     kind = "learning_only"
 
-    def environment(self, sim: Any, policy: Policy) -> LearningOnlyEnv:
+    def environment(self, sim: Simulator, policy: Policy) -> LearningOnlyEnv:
         return LearningOnlyEnv(lambda scene: sim, self.perception, self.navigation, self.planner,
                                LearningOnlyConfig(episode=self.episode_config()), task=policy.task)
 
@@ -154,7 +155,7 @@ class ScriptedHierarchyAgent(_KitchenEpisodeAgent):
                                          max_hierarchical_steps=self.max_hierarchical_steps,
                                          episode=self.episode_config())
 
-    def run_episode(self, sim: Any, task: Any, episode: Any) -> EpisodeOutcome:
+    def run_episode(self, sim: Simulator, task: Any, episode: Any) -> EpisodeOutcome:
         started = time.perf_counter()
         env = HierarchicalEnv(lambda scene: sim, self.perception, self.navigation, self.planner, self.config,
                               task=task.name)
@@ -174,7 +175,7 @@ class LanguageOnlyAgent:
     def __post_init__(self) -> None:
         self._model = LanguageOnlyModel.load(Path(self.checkpoint))
 
-    def run_episode(self, sim: Any, task: Any, episode: Any) -> EpisodeOutcome:
+    def run_episode(self, sim: Simulator, task: Any, episode: Any) -> EpisodeOutcome:
         sim.reset(episode.seed)  # judged on the room as it starts: no action was taken
         question = getattr(episode, "question", None)
         if question is None:

@@ -29,6 +29,7 @@ from hiprl.learning.environment import MetaObservation
 from hiprl.learning.kitchen_env import EpisodeConfig, KitchenEpisodeEnv
 from hiprl.perception import Detector
 from hiprl.planning import Planner
+from hiprl.sim.interface import Simulator
 
 DIRECT_CONTROLLERS: tuple[str, ...] = ("planner", "explorer", "scanner", "stopper")
 #: Statuses the direct controllers return, in the order of the feature vector's one-hot.
@@ -64,7 +65,7 @@ class HierarchicalConfig:
 class HierarchicalEnv(KitchenEpisodeEnv):
     """`reset(episode) -> observation`; `step(controller, answer) -> observation, reward, done, info`."""
 
-    def __init__(self, simulator_for: Callable[[str], Any], detector: Detector, navigation: NavigationConfig,
+    def __init__(self, simulator_for: Callable[[str], Simulator], detector: Detector, navigation: NavigationConfig,
                  planner: Planner, config: HierarchicalConfig = HierarchicalConfig(), task: str = "iqa") -> None:
         super().__init__(simulator_for, detector, navigation, planner, config.episode, task)
         self.hierarchy = config

@@ -26,6 +26,7 @@ from hiprl.learning.task_interface import EXTRA_CHANNELS, TaskInterface, task_in
 from hiprl.perception import Detection, Detector
 from hiprl.perception.geometry import Intrinsics, project
 from hiprl.planning import DOMAIN_PATH, Planner, load_domain
+from hiprl.sim.interface import Simulator
 from hiprl.sim.types import AgentPose
 
 #: The kitchens' object map channels (IQA and VSP); EQA's: task_interface("eqa").map_channels.
@@ -90,7 +91,7 @@ class KitchenEpisodeEnv:
     image's channels.
     """
 
-    def __init__(self, simulator_for: Callable[[str], Any], detector: Detector, navigation: NavigationConfig,
+    def __init__(self, simulator_for: Callable[[str], Simulator], detector: Detector, navigation: NavigationConfig,
                  planner: Planner, config: EpisodeConfig, task: str = "iqa") -> None:
         self.simulator_for, self.detector, self.navigation, self.planner = simulator_for, detector, navigation, planner
         self.config = config
@@ -199,8 +200,8 @@ class KitchenFactory:
     Worker w's i-th episode is entry (i * workers + w) mod `episode_count`.
     """
 
-    make_env_around: Callable[[Callable[[str], Any]], Any]
-    make_simulator: Callable[[str], Any]
+    make_env_around: Callable[[Callable[[str], Simulator]], Any]
+    make_simulator: Callable[[str], Simulator]
     episodes: Callable[[int, int], list]
     workers: int
     episode_count: int = 2000

@@ -26,6 +26,7 @@ from hiprl.learning.environment import MetaObservation
 from hiprl.learning.kitchen_env import EpisodeConfig, KitchenEpisodeEnv
 from hiprl.perception import Detector
 from hiprl.planning import Planner
+from hiprl.sim.interface import Simulator
 from hiprl.sim.types import ACTIONS, INTERACTION_ACTIONS, ObjectState, SceneMetadata
 
 STOP = "Stop"
@@ -70,7 +71,7 @@ class LearningOnlyEnv(KitchenEpisodeEnv):
 
     actions = PRIMITIVE_ACTIONS
 
-    def __init__(self, simulator_for: Callable[[str], Any], detector: Detector, navigation: NavigationConfig,
+    def __init__(self, simulator_for: Callable[[str], Simulator], detector: Detector, navigation: NavigationConfig,
                  planner: Planner, config: LearningOnlyConfig = LearningOnlyConfig(), task: str = "iqa") -> None:
         super().__init__(simulator_for, detector, navigation, planner, config.episode, task)
         self.shaping = config.shaping

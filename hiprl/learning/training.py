@@ -38,6 +38,7 @@ from hiprl.learning.vocabulary import task_vocabulary
 from hiprl.perception import Detector
 from hiprl.planning import Planner
 from hiprl.resources import CONF_DIR
+from hiprl.sim.interface import Simulator
 
 LEARNING_CONF_DIR = CONF_DIR / "learning"
 IMITATION_SUMMARY = "imitation.json"  # a warm-started run's demonstrations and cloning losses
@@ -106,7 +107,7 @@ def _training_episodes(task: Any, count: int, seed: int) -> list:
     return list(task.episodes("train", count=count, seed=seed))
 
 
-def train_controller(settings: TrainingSettings, task: Any, make_simulator: Callable[[str], Any],
+def train_controller(settings: TrainingSettings, task: Any, make_simulator: Callable[[str], Simulator],
                      perception: Detector, navigation: NavigationConfig, planner: Planner, run_dir: str | Path,
                      logger: ExperimentLogger | None = None, resume_from: str | Path | None = None,
                      init_from: str | Path | None = None) -> TrainingResult:

@@ -83,6 +83,7 @@ from hiprl.perception.labels import (
     vocabulary_of_labels,
 )
 from hiprl.perception.scenes import DATASET_COMMAND, KITCHENS, SceneFamily, family_of_simulator
+from hiprl.sim.interface import Simulator
 from hiprl.sim.types import GRID_SIZE, HORIZONS, ROTATION_STEP, Action, AgentPose
 from hiprl.tasks.splits import SEED_POOL_SIZE, SPLITS
 
@@ -307,7 +308,7 @@ def label_maps(segmentation: np.ndarray, instance_ids: Sequence[str],
     return classes, number[segmentation]
 
 
-def _open_in_reach(simulator: Any, plan: FramePlan) -> str:
+def _open_in_reach(simulator: Simulator, plan: FramePlan) -> str:
     """Open the plan's receptacle, or one drawn among those in view and in reach; its id, or ""."""
     in_reach = [o.object_id for o in simulator.metadata().objects if o.openable and o.visible and not o.is_open]
     if not in_reach:
@@ -316,7 +317,7 @@ def _open_in_reach(simulator: Any, plan: FramePlan) -> str:
     return target if simulator.step(Action("OpenObject", target), ()).success else ""
 
 
-def render_frame(simulator: Any, plan: FramePlan) -> dict[str, Any]:
+def render_frame(simulator: Simulator, plan: FramePlan) -> dict[str, Any]:
     """One frame's arrays, from a simulator of `plan.scene`, labelled in its vocabulary."""
     simulator.reset(plan.episode_seed, plan.pose)
     opened = _open_in_reach(simulator, plan) if plan.opens else ""
@@ -339,10 +340,10 @@ class _RoomSimulators:
     """One simulator at a time, for the room and look being rendered (frames run room by room,
     look by look)."""
 
-    def __init__(self, make_simulator: Callable[..., Any]):
+    def __init__(self, make_simulator: Callable[..., Simulator]):
         self._make_simulator = make_simulator
         self.key: tuple[str, int] | None = None
-        self.simulator: Any = None
+        self.simulator: Simulator | None = None
 
     def get(self, scene: str, look: int = 0) -> Any:
         if (scene, look) != self.key:
@@ -483,7 +484,7 @@ def _previous_manifest(root: Path, spec: DatasetSpec) -> Manifest | None:
     return previous
 
 
-def build_dataset(out: str | Path, spec: DatasetSpec, make_simulator: Callable[..., Any],
+def build_dataset(out: str | Path, spec: DatasetSpec, make_simulator: Callable[..., Simulator],
                   progress: bool = True) -> dict[str, Any]:
     """Render `spec` into `out` with simulators `make_simulator(scene)` builds (of `spec.simulator`'s
     options; `make_simulator(scene, look=k)` for another look), keeping the shards a previous run

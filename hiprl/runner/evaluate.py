@@ -43,6 +43,7 @@ from hiprl.errors import HiprlError
 from hiprl.ray_support import ray_actor_cpus, ray_session
 from hiprl.runner.build import build, build_agent
 from hiprl.runner.references import episode_key, load_reference_rows
+from hiprl.sim.interface import Simulator
 from hiprl.tasks.metrics import EpisodeRecord, summarize
 
 SIMULATORS_KEPT = 5  # rooms whose simulator a worker keeps built (the unseen split has 5)
@@ -100,7 +101,7 @@ class EpisodeWorker:
             "seconds": round(time.perf_counter() - started, 3),
         }
 
-    def _run_reference_and_baseline(self, simulator: Any, episode: Any, outcome: Any, record: Any) -> dict:
+    def _run_reference_and_baseline(self, simulator: Simulator, episode: Any, outcome: Any, record: Any) -> dict:
         if self.reference is self.agent:
             reference, reference_record = outcome, record
         else:

@@ -1,8 +1,9 @@
 """The MuJoCo simulator: the 30 AI2-THOR kitchens and generated multi-room houses, AI2-THOR's
 agent rules, a Gymnasium env.
 
-Public surface: `load_layout`, `spawn_objects`, `start_pose` (kitchens) and `generate_house`,
-`load_house`, `path_length`, `start_pose_near` (houses), all pure data, no MuJoCo;
+Public surface: `Simulator`, the interface every backend meets (hiprl.sim.interface);
+`load_layout`, `spawn_objects`, `start_pose` (kitchens) and `generate_house`, `load_house`,
+`path_length`, `start_pose_near` (houses), all pure data, no MuJoCo;
 `KitchenSimulator`, `HouseSimulator`, `KitchenEnv` and `HouseEnv` (imported lazily, they load MuJoCo).
 """
 
@@ -25,14 +26,39 @@ from hiprl.sim.house_layout import (
     start_pose_near,
     viewing_poses,
 )
+from hiprl.sim.interface import Simulator
 from hiprl.sim.layout import SCENES, TEST_SCENES, TRAIN_SCENES, ReceptacleSpec, RoomLayout, load_layout
 from hiprl.sim.spawn import SpawnedObject, spawn_objects, start_pose
 
 __all__ = [
-    "HOUSE_SPLITS", "SCENES", "TEST_SCENES", "TRAIN_HOUSES", "TRAIN_SCENES", "UNSEEN_HOUSES", "Doorway",
-    "HouseLayout", "HouseObject", "HouseEnv", "HouseObjectState", "HouseSimulator", "KitchenEnv", "KitchenSimulator",
-    "ReceptacleSpec", "Room", "RoomLayout", "SpawnedObject", "generate_house", "house_name", "load_house",
-    "load_layout", "parse_house_name", "path_length", "spawn_objects", "start_pose", "start_pose_near",
+    "HOUSE_SPLITS",
+    "SCENES",
+    "TEST_SCENES",
+    "TRAIN_HOUSES",
+    "TRAIN_SCENES",
+    "UNSEEN_HOUSES",
+    "Doorway",
+    "HouseEnv",
+    "HouseLayout",
+    "HouseObject",
+    "HouseObjectState",
+    "HouseSimulator",
+    "KitchenEnv",
+    "KitchenSimulator",
+    "ReceptacleSpec",
+    "Room",
+    "RoomLayout",
+    "Simulator",
+    "SpawnedObject",
+    "generate_house",
+    "house_name",
+    "load_house",
+    "load_layout",
+    "parse_house_name",
+    "path_length",
+    "spawn_objects",
+    "start_pose",
+    "start_pose_near",
     "viewing_poses",
 ]
 

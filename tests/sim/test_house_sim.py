@@ -1,5 +1,5 @@
 """The MuJoCo house simulator: builds and renders, AI2-THOR's rules, masks and metadata, door
-frames and opening poses, determinism."""
+frames and opening poses (same seed, same episode: test_simulator_contract.py)."""
 
 from __future__ import annotations
 
@@ -139,20 +139,6 @@ def test_furniture_and_doorways_are_not_interactive(sim):
         assert sim.step(Action("PickupObject", obj), ()).error == "not pickupable"
         assert sim.step(Action("PutObject", obj), ()).error == "nothing held"
     assert sim.step(Action("OpenObject", "sofa|99"), ()).error == "unknown object"
-
-
-def test_determinism():
-    def episode():
-        with HouseSimulator("house-train-5", 32, 32, ("rgb", "depth", "segmentation")) as house:
-            first = house.reset(4)
-            last = [house.step(Action(name)) for name in ("RotateRight", "MoveAhead", "LookDown", "MoveAhead")][-1]
-            return first, last.observation, house.metadata()
-
-    (a0, a1, am), (b0, b1, bm) = episode(), episode()
-    for a, b in ((a0, b0), (a1, b1)):
-        assert a.pose == b.pose and np.array_equal(a.rgb, b.rgb) and np.array_equal(a.depth, b.depth)
-        assert np.array_equal(a.segmentation, b.segmentation)
-    assert am == bm
 
 
 def test_bad_input():

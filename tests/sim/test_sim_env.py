@@ -26,7 +26,7 @@ def test_actions_decode_and_fail_with_reasons():
     first_open = 5
     assert env.decode(first_open).name == "OpenObject" and env.decode(first_open).object_id == info["object_ids"][0]
     last_open_slot = first_open + MAX_OBJECT_SLOTS - 1  # past the episode's objects
-    _, reward, terminated, truncated, info = env.step(last_open_slot)
+    _, reward, _terminated, _truncated, info = env.step(last_open_slot)
     assert info["error"] == "unknown object" and not info["success"] and reward == 0.0
     again, _ = env.reset(seed=1)
     assert np.array_equal(again["depth"], observation["depth"])

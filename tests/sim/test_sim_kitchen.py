@@ -1,4 +1,5 @@
-"""The MuJoCo kitchen: rooms build, AI2-THOR's rules, visibility, determinism, bad input."""
+"""The MuJoCo kitchen: rooms build, AI2-THOR's rules, visibility, bad input (same seed, same episode:
+test_simulator_contract.py)."""
 
 from __future__ import annotations
 
@@ -170,22 +171,6 @@ def test_put_into_closed_and_full_receptacles(sim):
     assert sim.held_object == obj.object_id
 
 
-def test_determinism():
-    def episode():
-        with KitchenSimulator("FloorPlan5", 32, 32, ("rgb", "depth", "segmentation")) as room:
-            first = room.reset(7)
-            actions = [Action("RotateRight"), Action("MoveAhead"), Action("LookDown"), Action("MoveAhead")]
-            last = [room.step(a) for a in actions][-1].observation
-            return first, last, room.metadata()
-
-    (a0, a1, am), (b0, b1, bm) = episode(), episode()
-    for a, b in ((a0, b0), (a1, b1)):
-        assert a.pose == b.pose and a.instance_ids == b.instance_ids
-        assert np.array_equal(a.rgb, b.rgb) and np.array_equal(a.depth, b.depth)
-        assert np.array_equal(a.segmentation, b.segmentation)
-    assert am == bm
-
-
 def test_depth_is_z_depth_in_metres(sim):
     sim.reset(0)
     sim.teleport(AgentPose(1.75, 1.75, 90, 0))  # facing the east wall
@@ -193,7 +178,7 @@ def test_depth_is_z_depth_in_metres(sim):
     wall = sim.layout.bounds[2]
     assert depth[depth.shape[0] // 2].std() < 0.05  # a flat wall is flat in z-depth
     assert depth[depth.shape[0] // 2].mean() == pytest.approx(wall - 1.75, abs=0.1)
-    fx, fy, cx, cy = sim.intrinsics
+    fx, fy, cx, _cy = sim.intrinsics
     assert fx == fy and cx == sim.width / 2
 
 
