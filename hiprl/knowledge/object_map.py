@@ -30,11 +30,12 @@ def object_map(view: KnowledgeView, classes: tuple[str, ...] = OBJECT_MAP_CLASSE
     channel = _channels(classes)
     frame = view.space.frame
     grid = np.zeros((len(classes),) + frame.shape, dtype=np.float32)
-    for known in view.objects():
-        x, _, z = known.record.box.centre
-        a, b, inside = frame.indices_of_points(np.array([x]), np.array([z]))
-        if inside[0]:
-            grid[channel[known.object_class], a[0], b[0]] += 1.0
+    objects = view.objects()
+    if objects:
+        centres = np.array([known.record.box.centre for known in objects])
+        a, b, inside = frame.indices_of_points(centres[:, 0], centres[:, 2])
+        channels = np.array([channel[known.object_class] for known in objects])
+        np.add.at(grid, (channels[inside], a[inside], b[inside]), 1.0)
     for known in view.receptacles():
         box = known.record.box
         a0, b0 = frame.index((round(box.min[0] / GRID_SIZE), round(box.min[2] / GRID_SIZE)))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,31 +27,44 @@ class Box3D:
         centre, half = np.asarray(centre, dtype=float), np.asarray(size, dtype=float) / 2
         return cls(tuple((centre - half).tolist()), tuple((centre + half).tolist()))
 
+    # The methods below are on three floats each, called some 10^5 times an episode by fusion
+    # and the object map: they use plain float arithmetic, in the operation order of the numpy
+    # expressions they replace (np.maximum(a, b) is max(b, a): b unless a > b), so every result is
+    # the same float (tests/knowledge/test_records.py).
+
     @property
     def centre(self) -> tuple[float, float, float]:
-        return tuple(((np.asarray(self.min) + np.asarray(self.max)) / 2).tolist())
+        (x0, y0, z0), (x1, y1, z1) = self.min, self.max
+        return (x0 + x1) / 2, (y0 + y1) / 2, (z0 + z1) / 2
 
     @property
     def size(self) -> tuple[float, float, float]:
-        return tuple((np.asarray(self.max) - np.asarray(self.min)).tolist())
+        (x0, y0, z0), (x1, y1, z1) = self.min, self.max
+        return x1 - x0, y1 - y0, z1 - z0
 
     @property
     def volume(self) -> float:
-        return float(np.prod(np.maximum(np.asarray(self.max) - np.asarray(self.min), 0.0)))
+        (x0, y0, z0), (x1, y1, z1) = self.min, self.max
+        return _positive(x1 - x0) * _positive(y1 - y0) * _positive(z1 - z0)
 
     def padded(self, min_extent: float) -> Box3D:
         """The box grown symmetrically so that no side is shorter than `min_extent`
         (a face seen straight on has no depth; IoU needs volume)."""
-        low, high = np.asarray(self.min), np.asarray(self.max)
-        grow = np.maximum(min_extent - (high - low), 0.0) / 2
-        return Box3D(tuple((low - grow).tolist()), tuple((high + grow).tolist()))
+        grow = [_positive(min_extent - (high - low)) / 2 for low, high in zip(self.min, self.max)]
+        return Box3D(tuple(low - g for low, g in zip(self.min, grow)),
+                     tuple(high + g for high, g in zip(self.max, grow)))
 
     def union(self, other: Box3D) -> Box3D:
-        return Box3D(tuple(np.minimum(self.min, other.min).tolist()), tuple(np.maximum(self.max, other.max).tolist()))
+        return Box3D(tuple(min(b, a) for a, b in zip(self.min, other.min)),
+                     tuple(max(b, a) for a, b in zip(self.max, other.max)))
 
     def intersection_volume(self, other: Box3D) -> float:
-        overlap = np.minimum(self.max, other.max) - np.maximum(self.min, other.min)
-        return float(np.prod(np.maximum(overlap, 0.0)))
+        volume = 1.0
+        for low_a, low_b, high_a, high_b in zip(self.min, other.min, self.max, other.max):
+            high = min(high_b, high_a)
+            low = max(low_b, low_a)
+            volume *= _positive(high - low)
+        return volume
 
     def iou(self, other: Box3D) -> float:
         inter = self.intersection_volume(other)
@@ -59,9 +73,17 @@ class Box3D:
 
     def distance_to(self, point) -> float:
         """Euclidean distance from a point to the box (0 inside)."""
-        point = np.asarray(point, dtype=float)
-        gap = np.maximum(np.maximum(np.asarray(self.min) - point, point - np.asarray(self.max)), 0.0)
-        return float(np.linalg.norm(gap))
+        squares = 0.0
+        for low, high, p in zip(self.min, self.max, (float(v) for v in point)):
+            below, above = low - p, p - high
+            gap = _positive(max(above, below))
+            squares += gap * gap
+        return math.sqrt(squares)
+
+
+def _positive(value: float) -> float:
+    """np.maximum(value, 0.0)."""
+    return max(0.0, value)
 
 
 @dataclass(frozen=True)
