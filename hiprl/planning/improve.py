@@ -133,6 +133,11 @@ class _TourSearch:
         # after a" (free).
         self._edge_matrix = np.array([[self._move_cost(a, b) for b in stops] + [0.0] for a in stops])
         self._operator_costs = np.array([float(sum(op.cost for op in stop.operators)) for stop in stops])
+        # The run of the current order's plan where each stop's operators begin: (state, whether
+        # its derived variables are up to date). A candidate is run only from where it departs
+        # from the current order to where it rejoins it in the same state (`_valid`).
+        self._starts = self._run_from(self.order, 1, [(task.evaluate_axioms(state), True)])
+        self._candidate_starts: list[tuple[list[int], bool]] = []
 
     def _move_cost(self, a: _Stop, b: _Stop) -> float:
         if a.end == b.start:
@@ -151,6 +156,7 @@ class _TourSearch:
                 order = self._moved(tuple(int(v) for v in moves[index]))
                 if self._valid(order):
                     self.order, self._saved = order, self._saved - float(deltas[index])
+                    self._starts = self._candidate_starts
                     break
             else:
                 return
@@ -241,14 +247,62 @@ class _TourSearch:
         order = self.order if order is None else order
         operators = list(self.stops[order[0]].operators)
         for previous, stop in pairwise(order):
-            end, start = self.stops[previous].end, self.stops[stop].start
-            if end != start:
-                operators.append(self.route.moves[(end, start)])
+            operators.extend(self._link(previous, stop))
             operators.extend(self.stops[stop].operators)
         return operators
 
+    def _link(self, previous: int, stop: int) -> list[Operator]:
+        """The move from stop `previous`'s end to stop `stop`'s start (none where they meet)."""
+        end, start = self.stops[previous].end, self.stops[stop].start
+        return [] if end == start else [self.route.moves[(end, start)]]
+
     def _valid(self, order: list[int]) -> bool:
-        return self.task.plan_cost(self.plan(order), self.state) is not None
+        """Whether `order`'s plan is valid from the search's state: the same answer as running it
+        whole (`task.plan_cost(self.plan(order), state) is not None`), found faster. The stops
+        before the first one that differs run as in the current plan, so the run starts from
+        the checkpoint there; once the candidate reaches the start of the stops it shares to the
+        end with the current order, in the state the current run has there, the rest runs as
+        that valid plan runs, so it is valid. Leaves the candidate's checkpoints for `run`."""
+        current, starts = self.order, self._starts
+        first = next((k for k, (a, b) in enumerate(zip(order, current)) if a != b), min(len(order), len(current)))
+        shared = 0  # how many stops the two orders end with in common, after `first`
+        while shared < min(len(order), len(current)) - first and order[-1 - shared] == current[-1 - shared]:
+            shared += 1
+        rejoin = (len(order) - shared, starts[len(current) - shared]) if shared else None
+        candidate = self._run_from(order, first, starts[:first], rejoin)
+        if candidate is None:
+            return False
+        if len(candidate) < len(order):  # rejoined: the rest is the current plan's
+            candidate.extend(starts[len(current) - shared:])
+        self._candidate_starts = candidate
+        return True
+
+    def _run_from(self, order: list[int], position: int, starts: list[tuple[list[int], bool]],
+                  rejoin: tuple[int, tuple[list[int], bool]] | None = None) -> list | None:
+        """Run `order`'s plan on from the start of stop `position - 1` (the last of `starts`, the
+        checkpoints so far), adding each later stop's checkpoint. None if a step does not apply
+        or the goal does not hold at the end. With `rejoin` = (position, checkpoint), stops when
+        the run reaches that position in that state (its checkpoint not added)."""
+        starts = list(starts)
+        state, settled = starts[-1]
+        progress = self.task.advance(list(state), settled, self.stops[order[position - 1]].operators)
+        for index in range(position, len(order)):
+            if progress is None:
+                return None
+            progress = self.task.advance(progress[0], progress[1], self._link(order[index - 1], order[index]))
+            if progress is None:
+                return None
+            checkpoint = (list(progress[0]), progress[1])
+            if rejoin is not None and index == rejoin[0] and checkpoint == rejoin[1]:
+                return starts
+            starts.append(checkpoint)
+            progress = self.task.advance(progress[0], progress[1], self.stops[order[index]].operators)
+        if progress is None:
+            return None
+        state, settled, _ = progress
+        if not self.task.is_goal(state if settled else self.task.evaluate_axioms(state)):
+            return None
+        return starts
 
     def cost(self, original: int) -> int:
         return self.task.plan_cost(self.plan(), self.state) if self._saved else original

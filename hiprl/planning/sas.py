@@ -101,6 +101,7 @@ class SasTask:
             if any(self.derived[v] for v, _ in op.preconditions)
             or any(self.derived[v] for e in op.effects for v, _ in e.conditions)
         }
+        self._steps: dict[str, tuple] = {}  # operator name -> (preconditions, effects), made as plans run
         self._rules_for: dict[int, list[Rule]] = {}
         for rule in self.rules:
             self._rules_for.setdefault(rule.var, []).append(rule)
@@ -142,12 +143,6 @@ class SasTask:
                         state[rule.var] = rule.post
                         changed = self._recursive[layer]
 
-    def applicable(self, state: list[int], operator: Operator) -> bool:
-        """`state` must have its derived variables evaluated."""
-        return all(state[v] == x for v, x in operator.prevail) and all(
-            e.pre < 0 or state[e.var] == e.pre for e in operator.effects
-        )
-
     def apply(self, state: list[int], operator: Operator) -> list[int]:
         """The successor (derived variables evaluated) of an evaluated state."""
         return self.evaluate_axioms(successor(state, operator))
@@ -158,28 +153,52 @@ class SasTask:
     def run(self, plan, state: list[int] | None = None) -> tuple[list[int], int] | None:
         """(final state, cost) of executing `plan` (operators) from `state` (default: the initial
         state), or None if some step does not apply."""
-        state = self.evaluate_axioms(self.init if state is None else state)
+        progress = self.advance(self.evaluate_axioms(self.init if state is None else state), True, plan)
+        if progress is None:
+            return None
+        state, settled, cost = progress
+        if not settled:
+            self._settle(state)
+        return state, cost
+
+    def advance(self, state: list[int], settled: bool, plan) -> tuple[list[int], bool, int] | None:
+        """Go on executing operators from a point of a run: `state` (which it may change) and
+        whether its derived variables are up to date there. (state, settled, cost of `plan`) where
+        they end, or None if some step does not apply. A run is `advance` from the initial state,
+        evaluated, then settling the derived variables at the end; cut anywhere, it goes on the same."""
         cost = 0
-        settled = True  # whether the derived variables are up to date
+        steps = self._steps
         for operator in plan:
+            step = steps.get(operator.name)
+            if step is None:  # flat tuples to test and apply: the improver runs plans thousands of times
+                step = steps[operator.name] = (
+                    operator.preconditions, tuple((e.conditions, e.var, e.post) for e in operator.effects)
+                )
+            preconditions, effects = step
             if not settled and operator.name in self._reads_derived:
                 if self._lazy_axioms:  # only the derived values this operator reads
                     derived: dict[int, int] = {}
-                    for var, _ in operator.preconditions:
+                    for var, _ in preconditions:
                         state[var] = self._derived_value(state, var, derived)
-                    for effect in operator.effects:
-                        for var, _ in effect.conditions:
+                    for conditions, _, _ in effects:
+                        for var, _ in conditions:
                             state[var] = self._derived_value(state, var, derived)
                 else:
                     self._settle(state)
                     settled = True
-            if not self.applicable(state, operator):
-                return None
-            state, settled = successor(state, operator), not self.rules
+            for var, value in preconditions:
+                if state[var] != value:
+                    return None
+            after = list(state)
+            for conditions, var, post in effects:
+                for condition_var, value in conditions:
+                    if state[condition_var] != value:
+                        break
+                else:
+                    after[var] = post
+            state, settled = after, not self.rules
             cost += operator.cost
-        if not settled:
-            self._settle(state)
-        return state, cost
+        return state, settled, cost
 
     def _basic_inputs(self, var: int) -> set[int]:
         found: set[int] = set()

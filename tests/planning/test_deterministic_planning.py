@@ -19,7 +19,7 @@ from hiprl.planning import (
 )
 from hiprl.planning.backends.fast_downward import GREEDY_SEARCH
 from hiprl.planning.examples import example_state
-from hiprl.planning.improve import improve_plan
+from hiprl.planning.improve import _TourSearch, improve_plan
 from hiprl.planning.sas import SasTask
 
 # Gripper (IPC 1998): balls carried between rooms; a domain whose route variable is the robot.
@@ -70,6 +70,25 @@ def test_same_problem_same_plan_from_fresh_planners(domain_text):
     results = [FastDownwardPlanner().solve(domain_text, problem) for _ in range(2)]
     assert results[0].solved
     assert results[0].actions == results[1].actions and results[0].cost == results[1].cost
+
+
+@pytest.mark.parametrize("receptacles, seed", [(14, 3), (30, 4)])
+def test_improver_checks_candidates_from_checkpoints_as_whole_runs_would(domain_text, receptacles, seed,
+                                                                         monkeypatch):
+    """A candidate order is run only from where it leaves the current one to where it rejoins it
+    in the same state: every answer must be the one running its whole plan gives."""
+    answers = []
+    partial = _TourSearch._valid
+
+    def checked(search, order):
+        answer = partial(search, order)
+        answers.append((answer, search.task.plan_cost(search.plan(order), search.state) is not None))
+        return answer
+
+    monkeypatch.setattr(_TourSearch, "_valid", checked)
+    assert FastDownwardPlanner(search=GREEDY_SEARCH).solve(domain_text, counting_problem(receptacles, seed)).solved
+    assert all(answer == whole for answer, whole in answers)
+    assert {answer for answer, _ in answers} == {True, False}  # both kinds of candidate were checked
 
 
 def test_improver_on_another_domain_keeps_plans_valid():
