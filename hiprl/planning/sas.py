@@ -189,14 +189,7 @@ class SasTask:
             for var, value in preconditions:
                 if state[var] != value:
                     return None
-            after = list(state)
-            for conditions, var, post in effects:
-                for condition_var, value in conditions:
-                    if state[condition_var] != value:
-                        break
-                else:
-                    after[var] = post
-            state, settled = after, not self.rules
+            state, settled = _successor(state, effects), not self.rules
             cost += operator.cost
         return state, settled, cost
 
@@ -239,10 +232,18 @@ class SasTask:
 def successor(state: list[int], operator: Operator) -> list[int]:
     """The state `operator` leads to from `state`, its derived variables left as they were; the
     effects' conditions read `state` as it is (derived variables included)."""
+    return _successor(state, [(e.conditions, e.var, e.post) for e in operator.effects])
+
+
+def _successor(state: list[int], effects) -> list[int]:
+    """`successor` over effects as (conditions, var, post) tuples."""
     new = list(state)
-    for effect in operator.effects:
-        if all(state[v] == x for v, x in effect.conditions):
-            new[effect.var] = effect.post
+    for conditions, var, post in effects:
+        for condition_var, value in conditions:
+            if state[condition_var] != value:
+                break
+        else:
+            new[var] = post
     return new
 
 
