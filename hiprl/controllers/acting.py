@@ -80,3 +80,13 @@ class Actor:
         with self.timed("rendering"):
             self.observation = self.sim.observe(tuple(modalities))
         return self.observation
+
+    def view(self, modalities: Sequence[str]) -> Observation:
+        """The current view with `modalities`: the latest observation when it holds them all,
+        else a fresh render. Every action replaces the latest observation, so one that holds
+        them was rendered in this very state, and renders are deterministic: the same picture
+        (its arrays shared, not copied: read them, do not write them)."""
+        latest = self.observation
+        if latest is not None and all(getattr(latest, modality) is not None for modality in modalities):
+            return latest
+        return self.observe(modalities)

@@ -150,7 +150,7 @@ class KitchenEpisodeEnv:
 
     def image(self) -> np.ndarray:
         """The current view at the network's size: RGB, and EQA's subject mask as a fourth channel."""
-        rgb = self.run.actor.observe(("rgb",)).rgb
+        rgb = self.run.actor.view(("rgb",)).rgb  # the last look's, when it rendered RGB
         camera_shape = rgb.shape[:2]
         size = self.config.image_size
         if rgb.shape[:2] != (size, size):

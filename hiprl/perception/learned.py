@@ -106,8 +106,15 @@ def interior_point(mask: np.ndarray) -> tuple[float, float]:
     pixel nearest its mean can then fall between them (on a counter, the gap between two doors),
     its deepest pixel stays on one of them."""
     height, width = mask.shape
-    depth_inside = distance_transform_edt(np.pad(mask, 1))[1:-1, 1:-1]
+    # Within the mask's bounding box: the zero ring the padding puts round it holds, for every
+    # pixel inside, a background pixel at least as near as any outside it, so the distances
+    # are the whole image's, and so is the result.
+    row_span, col_span = np.flatnonzero(mask.any(axis=1)), np.flatnonzero(mask.any(axis=0))
+    top, left = int(row_span[0]), int(col_span[0])
+    crop = mask[top:int(row_span[-1]) + 1, left:int(col_span[-1]) + 1]
+    depth_inside = distance_transform_edt(np.pad(crop, 1))[1:-1, 1:-1]
     rows, cols = np.nonzero(depth_inside == depth_inside.max())
+    rows, cols = rows + top, cols + left
     all_rows, all_cols = np.nonzero(mask)
     nearest = int(np.argmin((rows - all_rows.mean()) ** 2 + (cols - all_cols.mean()) ** 2))
     return (cols[nearest] + 0.5) / width, (rows[nearest] + 0.5) / height

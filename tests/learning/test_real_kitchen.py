@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from hiprl.controllers import NavigationConfig
+from hiprl.controllers.acting import Actor
 from hiprl.learning.hierarchical_env import HierarchicalEnv
 from hiprl.learning.kitchen_env import MAP_CHANNELS
 from hiprl.learning.learning_only import PRIMITIVE_ACTIONS, STOP, LearningOnlyEnv
@@ -67,3 +68,20 @@ def test_learning_only_shapes_seeing_the_object_once(room):
         bonuses.append(reward + env.config.rewards.time_penalty)
     assert sum(b > 0 for b in bonuses) <= 1
     assert env.seen_target == any(b > 0 for b in bonuses)
+
+
+def test_the_network_sees_the_last_looks_picture_or_a_fresh_render_of_the_same_view(room):
+    """`Actor.view` hands back the latest observation instead of rendering again: its RGB must
+    be the picture a fresh render of the same state gives, after a look that rendered other
+    modalities with it and after the visibility renders of `metadata()`."""
+    episode, sim = room
+    actor = Actor(sim, 10)
+    actor.reset(episode.seed)
+    looked = actor.observe(("depth", "segmentation", "rgb"))
+    sim.metadata()
+    assert actor.view(("rgb",)) is looked
+    assert np.array_equal(looked.rgb, sim.observe(("rgb",)).rgb)
+    actor.step("RotateLeft")  # an action: the next view is rendered afresh
+    turned = actor.view(("rgb",))
+    assert turned is not looked and not np.array_equal(turned.rgb, looked.rgb)
+    assert np.array_equal(turned.rgb, sim.observe(("rgb",)).rgb)

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 import torch
 from omegaconf import OmegaConf
+from scipy.ndimage import distance_transform_edt
 from synthetic_views import intrinsics, render
 from test_networks import perfect_outputs
 from test_perception_training import TINY_NETWORK, synthetic_frames
@@ -329,6 +330,27 @@ def test_an_interaction_point_stays_on_the_deepest_part_of_a_predicted_mask():
     blob = np.zeros((16, 16), dtype=bool)
     blob[4:11, 4:11] = True
     assert interior_point(blob) == (7.5 / 16, 7.5 / 16)
+
+
+def test_the_interaction_point_is_the_one_the_whole_image_gives():
+    """interior_point measures distances inside the mask's bounding box only; that must pick the
+    pixel the distances over the whole (padded) image pick, at the image's edges too."""
+    def over_whole_image(mask):
+        depth_inside = distance_transform_edt(np.pad(mask, 1))[1:-1, 1:-1]
+        rows, cols = np.nonzero(depth_inside == depth_inside.max())
+        all_rows, all_cols = np.nonzero(mask)
+        nearest = int(np.argmin((rows - all_rows.mean()) ** 2 + (cols - all_cols.mean()) ** 2))
+        return (cols[nearest] + 0.5) / mask.shape[1], (rows[nearest] + 0.5) / mask.shape[0]
+
+    rng = np.random.default_rng(0)
+    for _ in range(300):
+        mask = np.zeros((24, 32), dtype=bool)
+        for _ in range(rng.integers(1, 4)):  # one to three rectangles, some touching the edges
+            r0, c0 = rng.integers(0, 24), rng.integers(0, 32)
+            mask[r0:r0 + rng.integers(1, 12), c0:c0 + rng.integers(1, 16)] = True
+        mask &= rng.random(mask.shape) > 0.1  # with holes
+        if mask.any():
+            assert interior_point(mask) == over_whole_image(mask)
 
 
 @pytest.mark.parametrize(("overrides", "floor"), [
