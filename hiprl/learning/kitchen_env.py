@@ -8,7 +8,6 @@ factory that builds environments in training workers and deals out episodes.
 from __future__ import annotations
 
 import itertools
-from collections import OrderedDict
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -27,13 +26,11 @@ from hiprl.perception import Detection, Detector
 from hiprl.perception.geometry import Intrinsics, project
 from hiprl.planning import DOMAIN_PATH, Planner, load_domain
 from hiprl.sim.interface import Simulator
+from hiprl.sim.kept import KeptSimulators
 from hiprl.sim.types import AgentPose
 
 #: The kitchens' object map channels (IQA and VSP); EQA's: task_interface("eqa").map_channels.
 MAP_CHANNELS = task_interface("iqa").map_channels
-#: Rooms whose simulator a training environment keeps built: all of a split (rebuilding one costs
-#: 0.33 s, more than a hierarchical step).
-SIMULATORS_KEPT = 30
 
 
 def subject_mask(detections: list[Detection], subject_class: str, pose: AgentPose, intrinsics: Intrinsics,
@@ -208,18 +205,7 @@ class KitchenFactory:
     seed: int = 0
 
     def make_env(self, worker: int) -> Any:
-        simulators: OrderedDict[str, Any] = OrderedDict()
-
-        def simulator_for(scene: str) -> Any:
-            if scene in simulators:
-                simulators.move_to_end(scene)
-            else:
-                if len(simulators) >= SIMULATORS_KEPT:
-                    simulators.popitem(last=False)[1].close()
-                simulators[scene] = self.make_simulator(scene)
-            return simulators[scene]
-
-        return self.make_env_around(simulator_for)
+        return self.make_env_around(KeptSimulators(self.make_simulator))
 
     def episode(self, worker: int, index: int) -> Any:
         pool = _episode_pool(self.episodes, self.episode_count, self.seed)

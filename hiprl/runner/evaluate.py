@@ -25,7 +25,6 @@ import json
 import multiprocessing
 import sys
 import time
-from collections import OrderedDict
 from collections.abc import Iterator
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from contextlib import contextmanager
@@ -44,9 +43,9 @@ from hiprl.ray_support import ray_actor_cpus, ray_session
 from hiprl.runner.build import build, build_agent
 from hiprl.runner.references import episode_key, load_reference_rows
 from hiprl.sim.interface import Simulator
+from hiprl.sim.kept import KeptSimulators
 from hiprl.tasks.metrics import EpisodeRecord, summarize
 
-SIMULATORS_KEPT = 5  # rooms whose simulator a worker keeps built (the unseen split has 5)
 #: eval's keys that change how episodes are run, not their results (left out of run_fingerprint).
 RESULT_NEUTRAL = ("workers", "progress", "backend", "ray_address")
 
@@ -69,16 +68,7 @@ class EpisodeWorker:
             same_as_agent = cfg.eval.reference == cfg.controller
             self.reference = self.agent if same_as_agent else build_agent(cfg.eval.reference, cfg)
             self.baseline = build_agent(cfg.eval.baseline, cfg)
-        self._simulators: OrderedDict[str, Any] = OrderedDict()
-
-    def simulator(self, scene: str) -> Any:
-        if scene in self._simulators:
-            self._simulators.move_to_end(scene)
-        else:
-            if len(self._simulators) >= SIMULATORS_KEPT:
-                self._simulators.popitem(last=False)[1].close()
-            self._simulators[scene] = build(self.cfg.simulator, scene=scene)
-        return self._simulators[scene]
+        self.simulator = KeptSimulators(lambda scene: build(cfg.simulator, scene=scene))
 
     def run(self, episode: Any) -> dict[str, Any]:
         """episodes.jsonl's object for one episode: the task's record, l_i and the baseline's success."""

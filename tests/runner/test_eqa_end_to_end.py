@@ -66,8 +66,7 @@ def test_hiprl_answers_eqa_end_to_end_with_the_shipped_checkpoint(tmp_path: Path
         with one_torch_thread():
             again = [worker.run(eqa_episode(row["scene"], row["question"], seed=row["seed"])) for row in episodes]
     finally:
-        for simulator in worker._simulators.values():
-            simulator.close()
+        worker.simulator.close()
         worker.agent.planner.close()
     assert [without_seconds(row) for row in again] == [without_seconds(row) for row in episodes]
 
