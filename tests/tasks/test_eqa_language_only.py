@@ -127,8 +127,7 @@ def test_an_evaluation_of_language_only_on_eqa_records_its_answers(training_answ
         with one_torch_thread():
             rows = [worker.run(episode) for episode in episodes]
     finally:
-        for simulator in worker._simulators.values():
-            simulator.close()
+        worker.simulator.close()
         worker.reference.planner.close()
     assert len(rows) == 3
     for episode, row in zip(episodes, rows):
