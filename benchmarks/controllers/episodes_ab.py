@@ -66,7 +66,9 @@ def main() -> None:
     parser.add_argument("--case", default="", help="only the cases whose name contains this")
     parser.add_argument("--out", type=Path, help="also write the table here (markdown)")
     args = parser.parse_args()
-    lines = [(f"Before: `{args.revision}`; now: `{_head()}`; {args.pairs} pairs a case, one worker, "
+    lines = ["# Whole evaluation runs, an earlier commit against today's", "",
+             f"    python benchmarks/controllers/episodes_ab.py {args.revision} --pairs {args.pairs}", "",
+             (f"Before: `{args.revision}`; now: `{_head()}`; {args.pairs} pairs a case, one worker, "
               "medians over the pairs."), "",
              "| case | same records | episodes' s, before | now | now / before | process wall s, before | now |",
              "|---|---|---|---|---|---|---|"]
