@@ -48,7 +48,7 @@ def split_outcomes(detector: LearnedDetector, frames: FrameDataset, every: int) 
     counts: Counter = Counter()
     for index in range(0, len(frames), every):
         frame = frames[index]
-        instances, _ = detector.predict(rgb_of(frame), float(frame["pose"][3]), camera)
+        instances, _ = detector.predict(rgb_of(frame, detector.rgb_modality), float(frame["pose"][3]), camera)
         classes, labels = frame["classes"].numpy(), frame["instances"].numpy()
         truths = [labels == label for label in np.unique(labels[labels > 0])]
         truths = [mask for mask in truths if np.bincount(classes[mask]).argmax() == cabinet]

@@ -72,9 +72,10 @@ def _rle(mask: np.ndarray) -> dict:
     return encoded
 
 
-def rgb_of(frame: dict) -> np.ndarray:
-    """A dataset frame's image as the simulator renders it: (H, W, 3) uint8."""
-    return (frame["rgb"].permute(1, 2, 0).numpy() * 255).round().astype(np.uint8)
+def rgb_of(frame: dict, modality: str = "rgb") -> np.ndarray:
+    """A dataset frame's image as the simulator renders it, (H, W, 3) uint8: the camera's, or
+    with modality="rgb_hires" the finer one (a detector's `rgb_modality`)."""
+    return (frame[modality].permute(1, 2, 0).numpy() * 255).round().astype(np.uint8)
 
 
 def categories(vocabulary: Vocabulary) -> list[dict]:
@@ -90,7 +91,7 @@ def predict_split(detector: LearnedDetector, frames: FrameDataset, limit: int | 
     count = len(frames) if limit is None else min(limit, len(frames))
     for index in range(count):
         frame = frames[index]
-        instances, depth = detector.predict(rgb_of(frame), float(frame["pose"][3]), camera)
+        instances, depth = detector.predict(rgb_of(frame, detector.rgb_modality), float(frame["pose"][3]), camera)
         images.append({"id": index, "height": height, "width": width})
         classes, labels = frame["classes"].numpy(), frame["instances"].numpy()
         for label in np.unique(labels[labels > 0]):
@@ -168,11 +169,11 @@ def inference_ms(detector: LearnedDetector, frames: FrameDataset, repeats: int) 
         camera = intrinsics(width, height)
         frame = frames[0]
         for _ in range(10):
-            detector.predict(rgb_of(frame), float(frame["pose"][3]), camera)
+            detector.predict(rgb_of(frame, detector.rgb_modality), float(frame["pose"][3]), camera)
         times = []
         for index in range(repeats):
             frame = frames[index % len(frames)]
-            rgb = rgb_of(frame)
+            rgb = rgb_of(frame, detector.rgb_modality)
             start = time.perf_counter()
             detector.predict(rgb, float(frame["pose"][3]), camera)
             times.append((time.perf_counter() - start) * 1000)

@@ -18,4 +18,5 @@ shard_size: 256               # frames per .npz shard (the last shard of a split
 looks_per_room: null          # train frames of each room shown in this many looks (16 / 1: a house has one look)
 train_rooms: null             # train and val from the first this many training rooms (all 25 / 250 of 648)
 rooms: null                   # only these rooms, e.g. [FloorPlan6,FloorPlan1] or [house-train-0,house-unseen-0]; null: all
+hires_rgb: false              # also store rgb_hires (simulator.hires_scale x the size), for network.input_scale > 1
 progress: true                # show a progress bar

@@ -11,6 +11,7 @@
 _target_: hiprl.perception.learned.LearnedDetector
 checkpoint: null              # a perception.pt from mode=perception_train; null: the shipped weights
 image_size: ["${simulator.height}", "${simulator.width}"]  # the weights must be for the simulator's size
+hires_scale: ${oc.select:simulator.hires_scale,null}  # weights that read rgb_hires must be for this scale
 vocabulary:                   # the classes of the simulator's scenes: the weights must be for them
   _target_: hiprl.perception.labels.simulator_vocabulary
   simulator: ${simulator._target_}

@@ -6,6 +6,7 @@ depth_estimator:
   _target_: hiprl.perception.learned.LearnedDetector
   checkpoint: null            # a perception.pt from mode=perception_train; null: the shipped weights
   image_size: ["${simulator.height}", "${simulator.width}"]
+  hires_scale: ${oc.select:simulator.hires_scale,null}
   vocabulary:
     _target_: hiprl.perception.labels.simulator_vocabulary
     simulator: ${simulator._target_}

@@ -29,6 +29,7 @@ network:
   stage_blocks: [1, 2, 2, 2]  # residual blocks per stage
   decoder_widths: [64, 48, 32]     # up-projections, coarsest first
   segmentation_head_blocks: 0 # 3x3 residual blocks at full resolution before the class and instance outputs
+  input_scale: 1              # the image read is this times the outputs' size (2: rgb_hires, mode.hires_rgb datasets)
   initial_depth: 2.0          # metres: where the depth output starts
   offset_unit: 8.0            # pixels per unit of the raw offset output
 checkpoint_every: 200         # steps (and every epoch's end)

@@ -5,3 +5,4 @@ width: 64
 height: 64
 modalities: [depth, segmentation]
 seg_backend: gl     # gl: depth and masks from one OpenGL frame; raycast: mj_multiRay, no GL
+hires_scale: 2      # rgb_hires, rendered only when asked for (perception=learned): this times width x height

@@ -36,6 +36,7 @@ On disk, under `out`:
   of the simulator's vocabulary (hiprl.perception.labels: 0 is background, and anything outside
   the vocabulary); `instances` (N, H, W) int16, 1.. numbering the objects of the
   frame in the simulator's instance order (0: none; nonzero exactly where `classes` is);
+  `rgb_hires` (N, sH, sW, 3) uint8 with `mode.hires_rgb` (s the simulator's hires_scale);
   `pose` (N, 4) float32, the agent's x, z (metres), rotation and horizon (degrees); `scene` (N,)
   str; `episode_seed` (N,) int64, the spawn seed; `opened` (N,) str, the id of the receptacle
   opened for the frame ("" if none). Frames run room by room in the split's room order.
@@ -121,6 +122,7 @@ class DatasetSpec:
     rooms: tuple[str, ...] | None = None  # only these rooms (each split keeps its own); None: all
     looks_per_room: int = 1  # train frames' looks of each room (1: its own only)
     train_rooms: int | None = None  # train and val: only the first this many training rooms; None: all
+    hires_rgb: bool = False  # also store `rgb_hires`, the view at the simulator's hires_scale times its size
     scenes: SceneFamily = dataclasses.field(init=False, repr=False, compare=False)
 
     @classmethod
@@ -132,8 +134,12 @@ class DatasetSpec:
                    **{key: defaults.get(key) if value is None else value for key, value in options.items()})
 
     def __post_init__(self):
-        # The simulator's default modalities do not change the frames: every frame asks for all three.
-        object.__setattr__(self, "simulator", {k: v for k, v in self.simulator.items() if k != "modalities"})
+        # The simulator's default modalities do not change the frames (every frame asks for what it
+        # stores), nor does its hires_scale when no rgb_hires is stored.
+        unused = {"modalities"} | (set() if self.hires_rgb else {"hires_scale"})
+        object.__setattr__(self, "simulator", {k: v for k, v in self.simulator.items() if k not in unused})
+        if not isinstance(self.hires_rgb, bool):
+            raise ConfigError(f"mode.hires_rgb={self.hires_rgb!r}: expected true or false")
         object.__setattr__(self, "scenes", family_of_simulator(self.simulator))
         if not isinstance(self.seed, int) or self.seed < 0:
             raise ConfigError(f"seed={self.seed!r}: the dataset's seed must be a non-negative integer")
@@ -205,14 +211,16 @@ class DatasetSpec:
 
     def config(self) -> dict[str, Any]:
         """The options, keyed as the command line names them (`seed`, `simulator.width`, `mode.*`).
-        `mode.train_rooms` is recorded only when set, so a manifest made before it existed reads
-        the same."""
+        `mode.train_rooms` and `mode.hires_rgb` are recorded only when set, so a manifest made
+        before they existed reads the same."""
         mode = {self.count_key(split): self.per_room(split) for split in SPLIT_NAMES}
         mode["shard_size"] = self.shard_size
         mode["rooms"] = None if self.rooms is None else list(self.rooms)
         mode["looks_per_room"] = self.looks_per_room
         if self.train_rooms is not None:
             mode["train_rooms"] = self.train_rooms
+        if self.hires_rgb:
+            mode["hires_rgb"] = True
         return json.loads(json.dumps({"seed": self.seed, "simulator": self.simulator, "mode": mode}))
 
     def command(self, out: str | Path) -> str:
@@ -317,15 +325,17 @@ def _open_in_reach(simulator: Simulator, plan: FramePlan) -> str:
     return target if simulator.step(Action("OpenObject", target), ()).success else ""
 
 
-def render_frame(simulator: Simulator, plan: FramePlan) -> dict[str, Any]:
-    """One frame's arrays, from a simulator of `plan.scene`, labelled in its vocabulary."""
+def render_frame(simulator: Simulator, plan: FramePlan, hires_rgb: bool = False) -> dict[str, Any]:
+    """One frame's arrays, from a simulator of `plan.scene`, labelled in its vocabulary (with
+    `rgb_hires` too when `hires_rgb`)."""
     simulator.reset(plan.episode_seed, plan.pose)
     opened = _open_in_reach(simulator, plan) if plan.opens else ""
-    observation = simulator.observe(MODALITIES)
+    observation = simulator.observe(MODALITIES + (("rgb_hires",) if hires_rgb else ()))
     classes, instances = label_maps(observation.segmentation, observation.instance_ids, simulator.vocabulary)
     pose = plan.pose
     return {
         "rgb": observation.rgb,
+        **({"rgb_hires": observation.rgb_hires} if hires_rgb else {}),
         "depth": observation.depth.astype(np.float16),
         "classes": classes,
         "instances": instances,
@@ -376,6 +386,7 @@ class Manifest:
     config: dict[str, Any]  # DatasetSpec.config(): the options that made it
     command: str  # the command line that makes or resumes it
     complete: bool = False  # every shard written
+    hires_size: list[int] | None = None  # [height, width] of the `rgb_hires` arrays; None: the shards hold none
 
     def write(self, root: Path) -> None:
         _replace(root / MANIFEST_NAME, (json.dumps(dataclasses.asdict(self), indent=2) + "\n").encode())
@@ -506,6 +517,7 @@ def build_dataset(out: str | Path, spec: DatasetSpec, make_simulator: Callable[.
             rooms={split: list(spec.split_rooms(split)) if spec.frames(split) else [] for split in SPLIT_NAMES},
             shards=[{"split": s.split, "file": s.file, "frames": s.frames, "sha256": None} for s in shards],
             config=spec.config(), command=spec.command(out),
+            hires_size=[first.height * first.hires_scale, first.width * first.hires_scale] if spec.hires_rgb else None,
         )
         kept = _kept_shards(root, previous)
         for entry in manifest.shards:
@@ -520,7 +532,7 @@ def build_dataset(out: str | Path, spec: DatasetSpec, make_simulator: Callable[.
                 frames = []
                 for index in range(shard.start, shard.start + shard.frames):
                     plan = spec.frame_plan(shard.split, index)
-                    frames.append(render_frame(simulators.get(plan.scene, plan.look), plan))
+                    frames.append(render_frame(simulators.get(plan.scene, plan.look), plan, spec.hires_rgb))
                     bar.update()
                 entry["sha256"] = write_shard(root / shard.file, frames)
                 rendered += shard.frames
@@ -574,7 +586,8 @@ def open_dataset(root: str | Path, image_size: Sequence[int] | None = None) -> M
 
 
 class FrameDataset(torch.utils.data.Dataset):
-    """One split of a perception dataset, a dict of tensors per frame: `rgb` float [3, H, W] in 0..1,
+    """One split of a perception dataset, a dict of tensors per frame: `rgb` float [3, H, W] in 0..1
+    (and `rgb_hires` float [3, sH, sW] when the dataset holds it, `manifest.hires_size`),
     `depth` float [1, H, W] metres, `classes` long [H, W] (indices into `manifest.classes`), `instances` long
     [H, W] (0: none), `pose` float [4] (x, z, rotation, horizon). `scenes` names each frame's room.
 
@@ -591,6 +604,7 @@ class FrameDataset(torch.utils.data.Dataset):
         counts = [entry["frames"] for entry in manifest.shards if entry["split"] == split]
         self._starts = np.cumsum([0, *counts]).tolist()
         self._loaded: dict[int, dict[str, np.ndarray]] = {}
+        self._keys = ("rgb", "depth", "classes", "instances", "pose") + (("rgb_hires",) if manifest.hires_size else ())
         self.scenes: tuple[str, ...] = tuple(scene for name in self._files for scene in self._read(name, "scene"))
 
     def _read(self, file: str, key: str) -> np.ndarray:
@@ -600,7 +614,7 @@ class FrameDataset(torch.utils.data.Dataset):
     def _shard(self, shard: int) -> dict[str, np.ndarray]:
         if shard not in self._loaded:
             with np.load(self.root / self._files[shard], allow_pickle=False) as arrays:
-                self._loaded[shard] = {key: arrays[key] for key in ("rgb", "depth", "classes", "instances", "pose")}
+                self._loaded[shard] = {key: arrays[key] for key in self._keys}
         return self._loaded[shard]
 
     def __len__(self) -> int:
@@ -611,8 +625,11 @@ class FrameDataset(torch.utils.data.Dataset):
             raise IndexError(f"frame {index} of a {len(self)}-frame split")
         shard = bisect.bisect_right(self._starts, index) - 1
         arrays, i = self._shard(shard), index - self._starts[shard]
+        hires = {"rgb_hires": torch.from_numpy(arrays["rgb_hires"][i]).permute(2, 0, 1).float().div_(255)
+                 } if "rgb_hires" in arrays else {}
         return {
             "rgb": torch.from_numpy(arrays["rgb"][i]).permute(2, 0, 1).float().div_(255),
+            **hires,
             "depth": torch.from_numpy(arrays["depth"][i].astype(np.float32)).unsqueeze(0),
             "classes": torch.from_numpy(arrays["classes"][i].astype(np.int64)),
             "instances": torch.from_numpy(arrays["instances"][i].astype(np.int64)),

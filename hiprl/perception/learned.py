@@ -125,7 +125,9 @@ class LearnedDetector:
 
     `checkpoint`: the weights file to load (default: the weights shipped in the
     package for `vocabulary`). `image_size`: (height, width) the simulator
-    renders; the weights must be for that size. `vocabulary`: the classes of the
+    renders; the weights must be for that size. Weights whose network reads
+    `rgb_hires` (`input_scale` > 1) ask the simulator for that instead of
+    `rgb`, and are refused where `hires_scale`, the simulator's, differs. `vocabulary`: the classes of the
     simulator's scenes (the config reads it from the simulator's class,
     hiprl.perception.labels.simulator_vocabulary); the weights must be for them,
     and detections are named in them. Instances below `min_score` (centre
@@ -142,10 +144,9 @@ class LearnedDetector:
     Navigator's height tests allow for when it maps free space from it.
     """
 
-    depth_modalities: tuple[str, ...] = ("rgb",)
-
     def __init__(self, checkpoint: str | None = None, image_size: Sequence[int] | None = None,
-                 vocabulary: Vocabulary = IQUAD, min_pixels: int = 4, min_score: float = 0.2,
+                 vocabulary: Vocabulary = IQUAD, hires_scale: int | None = None, min_pixels: int = 4,
+                 min_score: float = 0.2,
                  min_receptacle_pixels: int | None = 16, min_receptacle_score: float | None = None,
                  centre_threshold: float = 0.1,
                  centre_kernel: int = 3, max_centres: int = 32,
@@ -173,6 +174,14 @@ class LearnedDetector:
         self.classes: tuple[str, ...] = label_classes(vocabulary)
         self.network = fused_for_inference(network)
         self.image_size: tuple[int, int] = tuple(contents["image_size"])
+        # The image the network reads: the camera's, or its rgb_hires at input_scale times the size.
+        self.input_scale = network.config.input_scale
+        self.rgb_modality = network.config.rgb_modality
+        if self.input_scale > 1 and hires_scale is not None and hires_scale != self.input_scale:
+            raise CheckpointError(f"{self.checkpoint} reads rgb_hires at {self.input_scale}x the camera's size, "
+                                  f"the simulator renders it at {hires_scale}x: set simulator.hires_scale="
+                                  f"{self.input_scale}")
+        self.depth_modalities: tuple[str, ...] = (self.rgb_modality,)
         self.min_pixels, self.min_score = min_pixels, min_score
         self.min_receptacle_pixels = min_pixels if min_receptacle_pixels is None else min_receptacle_pixels
         self.min_receptacle_score = min_score if min_receptacle_score is None else min_receptacle_score
@@ -180,19 +189,22 @@ class LearnedDetector:
         self.depth_estimator = depth_estimator
         self.depth_relative_error = depth_relative_error
         extra = () if depth_estimator is None else tuple(depth_estimator.depth_modalities)
-        self.modalities: tuple[str, ...] = tuple(dict.fromkeys(("rgb", *extra)))
+        self.modalities: tuple[str, ...] = tuple(dict.fromkeys((self.rgb_modality, *extra)))
         # The last observation seen and its prediction: the Observer asks for detections and
         # the Navigator for depth of the same view, and the network runs once for both.
         self._last: tuple[Observation, np.ndarray, list[Instance], np.ndarray] | None = None
 
     def predict(self, rgb: np.ndarray, horizon: float, intrinsics: Intrinsics) -> tuple[list[Instance], np.ndarray]:
-        """The instances of one (H, W, 3) uint8 image taken at camera pitch `horizon` (degrees,
-        down) with `intrinsics`, and its predicted z-depth (H, W) in metres."""
-        if rgb.shape != (*self.image_size, 3):
-            raise ValueError(f"the learned detector's weights are for {self.image_size[0]}x{self.image_size[1]} "
+        """The instances of one (sH, sW, 3) uint8 image (s the weights' `input_scale`, (H, W) their
+        `image_size`) taken at camera pitch `horizon` (degrees, down) by the camera whose
+        `intrinsics` at (H, W) these are, and its predicted z-depth (H, W) in metres."""
+        scale = self.input_scale
+        size = (self.image_size[0] * scale, self.image_size[1] * scale)
+        if rgb.shape != (*size, 3):
+            raise ValueError(f"the learned detector's weights are for {size[0]}x{size[1]} "
                              f"RGB images, got an image of shape {tuple(rgb.shape)}")
         image = torch.from_numpy(np.ascontiguousarray(rgb)).permute(2, 0, 1).unsqueeze(0).float().div(255.0)
-        floor = floor_inverse_depth(torch.tensor([float(horizon)]), intrinsics, *self.image_size)
+        floor = floor_inverse_depth(torch.tensor([float(horizon)]), tuple(v * scale for v in intrinsics), *size)
         with torch.inference_mode():
             outputs = self.network(image.contiguous(memory_format=torch.channels_last),
                                    floor.contiguous(memory_format=torch.channels_last))
@@ -202,14 +214,24 @@ class LearnedDetector:
         return instances, depth
 
     def _predicted(self, observation: Observation, intrinsics: Intrinsics) -> tuple[list[Instance], np.ndarray]:
-        if observation.rgb is None:
-            raise ValueError("the learned detector needs an observation with rgb")
+        rgb = getattr(observation, self.rgb_modality)
+        if rgb is None:
+            raise ValueError(f"the learned detector needs an observation with {self.rgb_modality}")
         last = self._last
-        if last is not None and last[0] is observation and last[1] is observation.rgb:
+        if last is not None and last[0] is observation and last[1] is rgb:
             return last[2], last[3]
-        instances, depth = self.predict(observation.rgb, observation.pose.horizon, intrinsics)
-        self._last = (observation, observation.rgb, instances, depth)
+        instances, depth = self.predict(rgb, observation.pose.horizon, intrinsics)
+        self._last = (observation, rgb, instances, depth)
         return instances, depth
+
+    def _camera_rgb(self, observation: Observation) -> np.ndarray:
+        """The view at the masks' size, whose pixels a detection's colour is read from: the
+        camera's image, or the network's rgb_hires averaged over each mask pixel's block."""
+        if self.input_scale == 1 or observation.rgb is not None:
+            return observation.rgb
+        (height, width), scale = self.image_size, self.input_scale
+        blocks = observation.rgb_hires.reshape(height, scale, width, scale, 3).astype(np.float32)
+        return blocks.mean(axis=(1, 3)).round().astype(np.uint8)
 
     def detect(self, observation: Observation, intrinsics: Intrinsics) -> list[Detection]:
         instances, depth = self._predicted(observation, intrinsics)
@@ -217,7 +239,7 @@ class LearnedDetector:
             depth = self.depth_estimator.depth(observation, intrinsics)
             if depth is None:
                 raise ValueError("the learned detector's depth_estimator gave no depth for this observation")
-        detections = []
+        detections, rgb = [], self._camera_rgb(observation)
         for instance in instances:
             object_class = self.classes[instance.object_class]
             receptacle = is_receptacle_class(object_class)
@@ -231,7 +253,7 @@ class LearnedDetector:
                 box, pixels, _ = lifted
                 detections.append(Detection(object_class, box, instance.score, pixels,
                                             point=interior_point(instance.mask),
-                                            colour=colour_feature(colour_pixels(observation.rgb, instance.mask))))
+                                            colour=colour_feature(colour_pixels(rgb, instance.mask))))
         return detections
 
     def depth(self, observation: Observation, intrinsics: Intrinsics) -> np.ndarray:

@@ -64,6 +64,11 @@ class PerceptionNetworkConfig:
     # outputs: they see the one-pixel seams between touching doors that the half-resolution
     # decoder blurs (0: the head is 1x1 convolutions only).
     segmentation_head_blocks: int = 0
+    # The RGB image is this many times the outputs' size (a power of two): the stem reads it at
+    # its own resolution and strided convolutions bring it to the outputs', so thin objects and
+    # door seams that the camera's image blurs away still reach the network (the simulator's
+    # `rgb_hires`). 1: the image is the outputs' size.
+    input_scale: int = 1
     initial_depth: float = 2.0  # metres: the depth output starts here (a typical distance in a kitchen)
     offset_unit: float = 8.0  # pixels per unit of the raw offset output: targets span tens of pixels
 
@@ -76,6 +81,9 @@ class PerceptionNetworkConfig:
         if not isinstance(self.segmentation_head_blocks, int) or self.segmentation_head_blocks < 0:
             raise ConfigError(f"network.segmentation_head_blocks={self.segmentation_head_blocks!r}: "
                               "expected a whole number, 0 or more")
+        scale = self.input_scale
+        if isinstance(scale, bool) or not isinstance(scale, int) or scale < 1 or scale & (scale - 1):
+            raise ConfigError(f"network.input_scale={scale!r}: expected a power of two (1, 2, 4, ...)")
         if self.classes is not None and (not isinstance(self.classes, int) or self.classes < 2):
             raise ConfigError(f"network.classes={self.classes!r}: needs background and at least one class")
         if len(self.stage_blocks) != len(self.stage_widths):
@@ -90,8 +98,13 @@ class PerceptionNetworkConfig:
 
     @property
     def downsampling(self) -> int:
-        """Image sides must be multiples of this."""
+        """Output sides (the input's divided by `input_scale`) must be multiples of this."""
         return 2 ** len(self.stage_widths)
+
+    @property
+    def rgb_modality(self) -> str:
+        """The simulator modality whose image the network reads."""
+        return "rgb" if self.input_scale == 1 else "rgb_hires"
 
     def to_dict(self) -> dict[str, Any]:
         return {key: list(value) if isinstance(value, tuple) else value for key, value in asdict(self).items()}
@@ -192,17 +205,21 @@ def floor_inverse_depth(horizons: torch.Tensor, intrinsics: Intrinsics, height: 
 
 
 class PerceptionNetwork(nn.Module):
-    """RGB (N, 3, H, W) in 0..1 and `floor_inverse_depth` (N, 1, H, W) to `class_logits`
-    (N, C, H, W), `centre` (N, 1, H, W) heatmap, `offsets` (N, 2, H, W) in pixels (row,
-    column) to the pixel's instance centre, and `log_depth` (N, 1, H, W), natural log of
-    z-depth in metres."""
+    """RGB (N, 3, sH, sW) in 0..1 and `floor_inverse_depth` (N, 1, sH, sW), s the config's
+    `input_scale`, to `class_logits` (N, C, H, W), `centre` (N, 1, H, W) heatmap, `offsets`
+    (N, 2, H, W) in pixels (row, column) to the pixel's instance centre, and `log_depth`
+    (N, 1, H, W), natural log of z-depth in metres."""
 
     def __init__(self, config: PerceptionNetworkConfig):
         super().__init__()
         if config.classes is None:
             raise ConfigError("network.classes is unset: a network needs its number of classes")
         self.config = config
-        self.stem = nn.Sequential(_conv_bn(4, config.stem_width, 3), nn.ReLU())
+        # One 3x3 convolution at the input's resolution, then one strided 3x3 per halving
+        # down to the outputs' (none at input_scale 1: the stem of the first weights).
+        halvings = config.input_scale.bit_length() - 1
+        self.stem = nn.Sequential(_conv_bn(4, config.stem_width, 3), nn.ReLU(), *(
+            layer for _ in range(halvings) for layer in (_conv_bn(config.stem_width, config.stem_width, 3, 2), nn.ReLU())))
         stages, width = [], config.stem_width
         for stage_width, blocks in zip(config.stage_widths, config.stage_blocks, strict=True):
             stages.append(nn.Sequential(ResidualBlock(width, stage_width, stride=2),

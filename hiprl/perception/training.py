@@ -235,8 +235,10 @@ class TrainingFrames(Dataset):
     """A frame dataset's items, augmented as a function of (seed, epoch, index) alone, with the
     instance head's targets. Indexed by (epoch, index)."""
 
-    def __init__(self, frames: Dataset, augmentation: AugmentationConfig, centre_sigma: float, seed: int):
+    def __init__(self, frames: Dataset, augmentation: AugmentationConfig, centre_sigma: float, seed: int,
+                 rgb_key: str = "rgb"):
         self.frames, self.augmentation, self.centre_sigma, self.seed = frames, augmentation, centre_sigma, seed
+        self.rgb_key = rgb_key  # the image the network reads: "rgb", or "rgb_hires" (network.input_scale > 1)
 
     def __len__(self) -> int:
         return len(self.frames)
@@ -245,21 +247,22 @@ class TrainingFrames(Dataset):
         epoch, index = key
         item = self.frames[index]
         generator = torch.Generator().manual_seed(_seed_of(self.seed, epoch, index))
-        images = {name: item[name] for name in ("rgb", "depth", "classes", "instances")}
+        images = {name: item[name] for name in (self.rgb_key, "depth", "classes", "instances")}
         if torch.rand((), generator=generator).item() < self.augmentation.flip_probability:
             images = {name: image.flip(-1) for name, image in images.items()}
         centre, offsets, offset_mask = instance_targets(images["classes"], images["instances"], self.centre_sigma)
-        return {"rgb": jitter_colours(images["rgb"], generator, self.augmentation), "pose": item["pose"],
+        return {self.rgb_key: jitter_colours(images[self.rgb_key], generator, self.augmentation), "pose": item["pose"],
                 "depth": images["depth"], "classes": images["classes"], "centre": centre, "offsets": offsets,
                 "offset_mask": offset_mask}
 
 
 def predict(network: PerceptionNetwork, batch: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
     """The network's outputs for a batch of frames taken by the simulator's camera (its
-    intrinsics at the frames' size, their horizons from the pose)."""
-    height, width = batch["rgb"].shape[-2:]
+    intrinsics at the size of the image the network reads, their horizons from the pose)."""
+    rgb = batch[network.config.rgb_modality]
+    height, width = rgb.shape[-2:]
     floor = floor_inverse_depth(batch["pose"][:, 3], intrinsics(width, height), height, width)
-    return network(batch["rgb"], floor)
+    return network(rgb, floor)
 
 
 def epoch_batches(frames: int, batch_size: int, seed: int, epoch: int) -> list[list[tuple[int, int]]]:
@@ -377,6 +380,15 @@ def train_perception(config: PerceptionTrainingConfig, train_frames: Dataset, va
     if any(side % config.network.downsampling for side in image_size):
         raise ConfigError(f"{image_size[0]}x{image_size[1]} frames: the network needs sides that are multiples of "
                           f"{config.network.downsampling} (2 ** its {len(config.network.stage_widths)} stages)")
+    scale, rgb_key = config.network.input_scale, config.network.rgb_modality
+    wanted = [side * scale for side in image_size]
+    for split, frames in (("train", train_frames), ("val", val_frames)):
+        held = list(frames[0][rgb_key].shape[-2:]) if rgb_key in frames[0] else None
+        if held != wanted:
+            what = f"{held[0]}x{held[1]} {rgb_key} images" if held else f"no {rgb_key} images"
+            raise ConfigError(f"network.input_scale={scale} reads {wanted[0]}x{wanted[1]} {rgb_key} images of "
+                              f"{image_size[0]}x{image_size[1]} frames; the dataset's {split} split holds {what}: "
+                              f"make one with `{DATASET_COMMAND} mode.hires_rgb=true simulator.hires_scale={scale}`")
     torch.set_num_threads(config.threads)
     torch.manual_seed(config.seed)
     network = PerceptionNetwork(config.network)
@@ -413,7 +425,7 @@ def train_perception(config: PerceptionTrainingConfig, train_frames: Dataset, va
         curves.keep_until(step)
     else:
         balance = class_weights(train_frames, config)
-    frames = TrainingFrames(train_frames, config.augmentation, config.centre_sigma, config.seed)
+    frames = TrainingFrames(train_frames, config.augmentation, config.centre_sigma, config.seed, rgb_key)
     started = time.perf_counter() - wall_seconds
     progress = tqdm(total=total_steps, initial=step, disable=not config.progress, desc="perception", unit="step")
     network.train()

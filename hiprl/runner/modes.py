@@ -65,7 +65,7 @@ def train_mode(cfg: DictConfig, settings: str | None = None, resume: str | None 
 
 def dataset_mode(cfg: DictConfig, *, out: str, frames_per_room: int | None, val_frames_per_room: int | None,
                  test_frames_per_room: int | None, shard_size: int, looks_per_room: int | None,
-                 train_rooms: int | None, rooms: list[str] | None, progress: bool) -> dict:
+                 train_rooms: int | None, rooms: list[str] | None, progress: bool, hires_rgb: bool = False) -> dict:
     """`mode=dataset` (options: conf/mode/dataset.yaml): renders the perception dataset of the
     configured simulator's scenes (its resolution and renderer) with the top-level seed; options
     left null take the defaults of the simulator's scene family."""
@@ -74,6 +74,7 @@ def dataset_mode(cfg: DictConfig, *, out: str, frames_per_room: int | None, val_
         frames_per_room=frames_per_room, val_frames_per_room=val_frames_per_room,
         test_frames_per_room=test_frames_per_room, shard_size=shard_size,
         rooms=None if rooms is None else tuple(rooms), looks_per_room=looks_per_room, train_rooms=train_rooms,
+        hires_rgb=hires_rgb,
     )
     summary = build_dataset(out, spec, simulator_factory(cfg), progress=progress)
     speed = f", {summary['frames_per_second']} frames/s" if summary["rendered"] else ""

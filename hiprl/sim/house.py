@@ -29,7 +29,13 @@ import numpy as np
 from hiprl.ontology import EQA, Vocabulary
 from hiprl.sim.house_layout import HouseLayout, HouseObjectState, load_house
 from hiprl.sim.house_model import build_house_model
-from hiprl.sim.kitchen import DEFAULT_HEIGHT, DEFAULT_WIDTH, KitchenSimulator, box_distance
+from hiprl.sim.kitchen import (
+    DEFAULT_HEIGHT,
+    DEFAULT_HIRES_SCALE,
+    DEFAULT_WIDTH,
+    KitchenSimulator,
+    box_distance,
+)
 from hiprl.sim.types import CAMERA_HEIGHT, AgentPose, Observation, SceneMetadata
 
 
@@ -39,10 +45,10 @@ class HouseSimulator(KitchenSimulator):
 
     def __init__(self, scene: str | HouseLayout = "house-train-0", width: int = DEFAULT_WIDTH,
                  height: int = DEFAULT_HEIGHT, modalities: Sequence[str] = ("depth", "segmentation"),
-                 seg_backend: str = "gl"):
+                 seg_backend: str = "gl", hires_scale: int = DEFAULT_HIRES_SCALE):
         """`scene`: a house's name (house-train-0..647, house-unseen-0..67) or its layout."""
         layout = scene if isinstance(scene, HouseLayout) else load_house(scene)
-        self._configure(width, height, modalities, seg_backend)
+        self._configure(width, height, modalities, seg_backend, hires_scale)
         self.appearance = "house"  # each room's own floor and walls, each object its colour
         self._load(layout, build_house_model(layout), layout.receptacles)
         self._instance_ids = ("",) + tuple(self._receptacles)  # fixed: a house spawns no small objects

@@ -39,6 +39,8 @@ class Simulator(Protocol):
     width: int
     height: int
     modalities: tuple[str, ...]
+    #: `rgb_hires` is rendered at this many times width x height.
+    hires_scale: int
     #: Primitive actions taken since the last reset.
     steps: int
 

@@ -31,7 +31,9 @@ renders nothing and costs microseconds. Depth and segmentation come from the
 OpenGL renderer (`seg_backend="gl"`, the default: one frame gives both) or from
 ray casting with mj_multiRay (`"raycast"`: no OpenGL, but 10 to 20 times slower on
 these rooms, see benchmarks/sim); RGB always from the OpenGL renderer
-(MUJOCO_GL=egl, Mesa's software EGL where there is no GPU).
+(MUJOCO_GL=egl, Mesa's software EGL where there is no GPU). `rgb_hires` is RGB at
+`hires_scale` times the resolution, from a renderer of its own, so that asking for it leaves
+every other modality's pixels and cost as they are.
 
 Appearance (hiprl.sim.appearance): "varied", the default, gives every room its own
 materials and lights, drawn from its name, and every episode's small objects their own
@@ -74,6 +76,7 @@ from hiprl.sim.types import (
 )
 
 DEFAULT_WIDTH = DEFAULT_HEIGHT = 64  # benchmarks/sim: ~4x the steps/s of 128 x 128, small objects still seen
+DEFAULT_HIRES_SCALE = 2  # rgb_hires at 128 x 128: thin objects a few pixels across instead of one
 SEG_BACKENDS = ("raycast", "gl")
 
 
@@ -92,22 +95,29 @@ class KitchenSimulator:
 
     def __init__(self, scene: str = "FloorPlan1", width: int = DEFAULT_WIDTH, height: int = DEFAULT_HEIGHT,
                  modalities: Sequence[str] = ("depth", "segmentation"), seg_backend: str = "gl",
-                 appearance: str = "varied", look: int = 0):
+                 appearance: str = "varied", look: int = 0, hires_scale: int = DEFAULT_HIRES_SCALE):
         if appearance not in APPEARANCES:
             raise ValueError(f"unknown appearance {appearance!r}; choose one of {APPEARANCES}")
         if look and appearance != "varied":
             raise ValueError(f"look={look!r} needs appearance='varied' (the uniform palette has one look)")
         layout = load_layout(scene)
-        self._configure(width, height, modalities, seg_backend)
+        self._configure(width, height, modalities, seg_backend, hires_scale)
         self.appearance = appearance
         self._load(layout, build_room_model(layout, room_appearance(scene, look) if appearance == "varied"
                                             else UNIFORM_APPEARANCE), layout.receptacles)
 
-    def _configure(self, width: int, height: int, modalities: Sequence[str], seg_backend: str) -> None:
+    def _configure(self, width: int, height: int, modalities: Sequence[str], seg_backend: str,
+                   hires_scale: int = DEFAULT_HIRES_SCALE) -> None:
         """Check and keep the camera's settings (before any model is built: a bad one costs nothing)."""
         for name, value in (("width", width), ("height", height)):
             if not isinstance(value, (int, np.integer)) or not 1 <= value <= MAX_RESOLUTION:
                 raise ValueError(f"{name} must be an integer in 1..{MAX_RESOLUTION}, got {value!r}")
+        largest = MAX_RESOLUTION // max(int(width), int(height))
+        if isinstance(hires_scale, bool) or not isinstance(hires_scale, (int, np.integer)) or not (
+                1 <= hires_scale <= largest):
+            raise ValueError(f"hires_scale must be an integer in 1..{largest} (rgb_hires at most "
+                             f"{MAX_RESOLUTION} pixels a side), got {hires_scale!r}")
+        self.hires_scale = int(hires_scale)
         if seg_backend not in SEG_BACKENDS:
             raise ValueError(f"unknown seg_backend {seg_backend!r}; choose one of {SEG_BACKENDS}")
         self.modalities = self._checked_modalities(modalities)
@@ -123,6 +133,7 @@ class KitchenSimulator:
         self.data = mujoco.MjData(self.model)
         self._raycaster = RayCaster(self.model, room.geom_instance)
         self._gl: GLRenderer | None = None
+        self._gl_hires: GLRenderer | None = None
         self._receptacles = {spec.object_id: spec for spec in fixed_objects}
         self._instance_ids: tuple[str, ...] = ("",)
         self._objects: dict[str, _SmallObject] = {}
@@ -211,6 +222,10 @@ class KitchenSimulator:
         if "rgb" in wanted:
             self._sync()
             observation.rgb, _, _ = self._renderer().render(self.data, self._pose, self.width, self.height, False)
+        if "rgb_hires" in wanted:
+            self._sync()
+            width, height = self.width * self.hires_scale, self.height * self.hires_scale
+            observation.rgb_hires, _, _ = self._hires_renderer().render(self.data, self._pose, width, height, False)
         return observation
 
     def metadata(self) -> SceneMetadata:
@@ -247,9 +262,10 @@ class KitchenSimulator:
         return True
 
     def close(self) -> None:
-        if self._gl is not None:
-            self._gl.close()
-            self._gl = None
+        for renderer in (self._gl, self._gl_hires):
+            if renderer is not None:
+                renderer.close()
+        self._gl = self._gl_hires = None
 
     def __enter__(self) -> Self:
         return self
@@ -425,6 +441,12 @@ class KitchenSimulator:
         if self._gl is None:
             self._gl = GLRenderer(self.model, self._room.geom_instance, self.width, self.height)
         return self._gl
+
+    def _hires_renderer(self) -> GLRenderer:
+        if self._gl_hires is None:
+            scale = self.hires_scale
+            self._gl_hires = GLRenderer(self.model, self._room.geom_instance, self.width * scale, self.height * scale)
+        return self._gl_hires
 
     def _depth_and_segmentation(self) -> tuple[np.ndarray, np.ndarray]:
         """Depth and segmentation of the current state, computed once per state."""

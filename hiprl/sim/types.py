@@ -24,7 +24,10 @@ FIELD_OF_VIEW = 60.0  # vertical, degrees
 INTERACTION_DISTANCE = 1.5  # metres: the furthest an object can be to be interacted with
 CAMERA_HEIGHT = 1.5  # metres above the floor
 
-MODALITIES: tuple[str, ...] = ("rgb", "depth", "segmentation")
+#: What a simulator can render. `rgb_hires` is the camera's view at `hires_scale` times its
+#: resolution, for a detector that reads finer detail than the agent's own image holds (the
+#: paper's detectors saw AI2-THOR's 300x300 frames); the other modalities stay at the camera's.
+MODALITIES: tuple[str, ...] = ("rgb", "depth", "segmentation", "rgb_hires")
 
 
 @dataclass(frozen=True)
@@ -106,6 +109,7 @@ class Observation:
 
     pose: AgentPose
     rgb: np.ndarray | None = None  # (H, W, 3) uint8
+    rgb_hires: np.ndarray | None = None  # (s*H, s*W, 3) uint8, s the simulator's hires_scale
     depth: np.ndarray | None = None  # (H, W) float32 metres
     segmentation: np.ndarray | None = None  # (H, W) int32
     instance_ids: tuple[str, ...] = ("",)

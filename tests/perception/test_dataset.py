@@ -151,11 +151,11 @@ def build_killed_after(root, spec, monkeypatch, frames: int = 5) -> None:
     """Build `spec` into `root` as a run killed after rendering `frames` frames would leave it."""
     render, calls = dataset.render_frame, []
 
-    def killed(simulator, plan):
+    def killed(simulator, plan, hires_rgb=False):
         if len(calls) == frames:
             raise KeyboardInterrupt
         calls.append(plan)
-        return render(simulator, plan)
+        return render(simulator, plan, hires_rgb)
 
     monkeypatch.setattr(dataset, "render_frame", killed)
     with pytest.raises(KeyboardInterrupt):
@@ -251,12 +251,36 @@ def test_the_kitchens_frames_and_options_are_those_of_the_kitchen_only_dataset()
                                                                                  "test": 1_000}
 
 
+def test_a_hires_dataset_stores_the_simulators_finer_view_beside_the_camera_frame(tmp_path):
+    simulator = {**SIMULATOR, "hires_scale": 2}
+    spec = tiny_spec(simulator=simulator, hires_rgb=True, frames_per_room=2, val_frames_per_room=1,
+                     test_frames_per_room=1)
+    build_dataset(tmp_path, spec)
+    manifest = manifest_of(tmp_path)
+    assert manifest["hires_size"] == [2 * SIZE, 2 * SIZE]
+    assert "mode.hires_rgb=true" in manifest["command"] and "simulator.hires_scale=2" in manifest["command"]
+    with KitchenSimulator(TRAIN_ROOM, SIZE, SIZE, hires_scale=2) as sim:
+        for arrays, i in frames_of(tmp_path, "train"):
+            x, z, rotation, horizon = arrays["pose"][i].tolist()
+            sim.reset(int(arrays["episode_seed"][i]), AgentPose(x, z, int(rotation), int(horizon)))
+            if arrays["opened"][i]:
+                assert sim.step(Action("OpenObject", str(arrays["opened"][i])), ()).success
+            seen = sim.observe(("rgb", "rgb_hires"))
+            assert np.array_equal(arrays["rgb_hires"][i], seen.rgb_hires)
+            assert np.array_equal(arrays["rgb"][i], seen.rgb)
+    item = FrameDataset(tmp_path, "val", image_size=(SIZE, SIZE))[0]
+    assert item["rgb_hires"].shape == (3, 2 * SIZE, 2 * SIZE) and item["rgb"].shape == (3, SIZE, SIZE)
+    # without hires_rgb the simulator's hires_scale is no option of the dataset's
+    assert "hires_scale" not in tiny_spec(simulator=simulator).config()["simulator"]
+
+
 def test_the_reader_gives_tensors_of_the_shards(tiny):
     frames = FrameDataset(tiny, "train", image_size=(SIZE, SIZE))
     assert len(frames) == 6
     arrays, i = list(frames_of(tiny, "train"))[5]
     item = frames[5]
     assert item["rgb"].shape == (3, SIZE, SIZE) and item["rgb"].dtype == torch.float32
+    assert "rgb_hires" not in item and manifest_of(tiny)["hires_size"] is None
     assert 0 <= item["rgb"].min() and item["rgb"].max() <= 1
     assert torch.equal(item["rgb"], torch.from_numpy(arrays["rgb"][i]).permute(2, 0, 1) / 255)
     assert item["depth"].shape == (1, SIZE, SIZE) and (item["depth"] > 0).all()

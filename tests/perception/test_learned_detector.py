@@ -4,6 +4,8 @@ line naming the command that makes good ones."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 import torch
@@ -11,7 +13,7 @@ from omegaconf import OmegaConf
 from scipy.ndimage import distance_transform_edt
 from synthetic_views import intrinsics, render
 from test_networks import perfect_outputs
-from test_perception_training import TINY_NETWORK, synthetic_frames
+from test_perception_training import TINY_NETWORK, synthetic_frames, with_hires
 
 from hiprl.artifacts import CheckpointError
 from hiprl.ontology import IQUAD_CLASSES
@@ -35,8 +37,8 @@ def weights(tmp_path_factory):
     return train_perception(config, synthetic_frames(8), synthetic_frames(2, seed=1), run).weights
 
 
-def rgb_of(frame: dict[str, torch.Tensor]) -> np.ndarray:
-    return (frame["rgb"].permute(1, 2, 0).numpy() * 255).round().astype(np.uint8)
+def rgb_of(frame: dict[str, torch.Tensor], modality: str = "rgb") -> np.ndarray:
+    return (frame[modality].permute(1, 2, 0).numpy() * 255).round().astype(np.uint8)
 
 
 class RgbAndPoseOnly:
@@ -69,6 +71,46 @@ def test_it_detects_from_rgb_and_pose_alone(weights):
     assert depth.shape == (32, 32) and depth.dtype == np.float32 and (depth > 0).all()
     again = detector.detect(observation, intrinsics(32))
     assert [(d.object_class, d.box, d.score) for d in again] == [(d.object_class, d.box, d.score) for d in detections]
+
+
+@pytest.fixture(scope="module")
+def hires_weights(tmp_path_factory):
+    """A tiny network that reads rgb_hires at twice the masks' size, fitted to synthetic frames."""
+    config = PerceptionTrainingConfig(epochs=30, batch_size=4, learning_rate=5e-3, final_learning_rate=5e-4,
+                                      warmup_steps=0, checkpoint_every=1000, log_every=1000, threads=1,
+                                      progress=False, network=dataclasses.replace(TINY_NETWORK, input_scale=2))
+    run = tmp_path_factory.mktemp("perception_hires")
+    return train_perception(config, with_hires(synthetic_frames(8)), with_hires(synthetic_frames(2, seed=1)),
+                            run).weights
+
+
+class HiresAndPoseOnly(RgbAndPoseOnly):
+    """An observation with `rgb_hires` and the pose: reading its `rgb` is None, as a simulator
+    leaves a modality it was not asked for; anything else fails the test."""
+
+    def __init__(self, rgb_hires: np.ndarray, pose: AgentPose):
+        super().__init__(None, pose)
+        self._rgb_hires = rgb_hires
+
+    @property
+    def rgb_hires(self) -> np.ndarray:
+        return self._rgb_hires
+
+
+def test_weights_for_finer_images_ask_for_rgb_hires_alone_and_detect_from_it(hires_weights):
+    detector = LearnedDetector(checkpoint=str(hires_weights), image_size=[32, 32], hires_scale=2, min_score=0.05)
+    assert detector.modalities == detector.depth_modalities == ("rgb_hires",)
+    frame = with_hires(synthetic_frames(1, seed=5))[0]
+    observation = HiresAndPoseOnly(rgb_of(frame, "rgb_hires"), POSE)
+    detections = detector.detect(observation, intrinsics(32))
+    assert {d.object_class for d in detections} >= {"Cabinet"}
+    assert detector.depth(observation, intrinsics(32)).shape == (32, 32)
+    # colours are read from the fine image's blocks, the camera's size: each block here is one pixel
+    rgb = rgb_of(frame)
+    assert np.array_equal(detector._camera_rgb(observation), rgb)
+    with pytest.raises(CheckpointError, match="reads rgb_hires at 2x the camera's size, the simulator renders it "
+                                              "at 4x: set simulator.hires_scale=2"):
+        LearnedDetector(checkpoint=str(hires_weights), image_size=[32, 32], hires_scale=4)
 
 
 def test_receptacles_can_need_more_pixels_than_small_objects(weights):

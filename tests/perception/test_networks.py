@@ -53,6 +53,17 @@ def test_outputs_have_the_image_size_and_the_class_count():
         "log_depth": (2, 1, 32, 48)}
 
 
+@pytest.mark.parametrize("scale", [2, 4])
+def test_a_network_for_finer_images_predicts_at_the_outputs_size(scale):
+    config = dataclasses.replace(TINY, input_scale=scale)
+    assert config.rgb_modality == "rgb_hires" and TINY.rgb_modality == "rgb"
+    network = PerceptionNetwork(config).eval()
+    outputs = network(torch.rand(2, 3, 32 * scale, 48 * scale), torch.rand(2, 1, 32 * scale, 48 * scale))
+    assert {name: tuple(value.shape[-2:]) for name, value in outputs.items()} == dict.fromkeys(outputs, (32, 48))
+    # the first weights' stem is the first layer of every stem: their keys are unchanged
+    assert set(PerceptionNetwork(TINY).state_dict()) < set(network.state_dict())
+
+
 def test_the_default_network_is_small_and_starts_at_a_typical_depth():
     network = PerceptionNetwork(PerceptionNetworkConfig()).eval()
     assert sum(p.numel() for p in network.parameters()) < 1_500_000  # under 6 MB of float32
@@ -144,6 +155,8 @@ def test_inference_is_deterministic_and_fusion_keeps_the_outputs(head_blocks):
     ({"classes": 1}, "network.classes=1"),
     ({"initial_depth": 0.0}, "network.initial_depth=0.0: must be positive"),
     ({"segmentation_head_blocks": -1}, "network.segmentation_head_blocks=-1: expected a whole number"),
+    ({"input_scale": 3}, "network.input_scale=3: expected a power of two"),
+    ({"input_scale": 0}, "network.input_scale=0: expected a power of two"),
 ])
 def test_bad_network_configs_fail_in_one_line(values, message):
     with pytest.raises(ConfigError, match=message) as error:

@@ -4,6 +4,7 @@ fail in one line before any training starts."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import subprocess
 import sys
@@ -149,6 +150,29 @@ def test_bad_settings_fail_in_one_line(overrides, message):
 def test_unknown_settings_name_the_ones_there_are():
     with pytest.raises(ConfigError, match=r"no perception training settings fast.yaml .* \(available: default\)"):
         load_training_config("fast")
+
+
+def with_hires(frames: list[dict[str, torch.Tensor]], scale: int = 2) -> list[dict[str, torch.Tensor]]:
+    """The frames with an `rgb_hires` image: each pixel of `rgb` as a scale x scale block."""
+    return [{**frame, "rgb_hires": frame["rgb"].repeat_interleave(scale, 1).repeat_interleave(scale, 2)}
+            for frame in frames]
+
+
+def test_a_network_for_finer_images_trains_on_rgb_hires_and_its_weights_say_so(tmp_path):
+    config = tiny_config(network=dataclasses.replace(TINY_NETWORK, input_scale=2))
+    result = train_perception(config, with_hires(synthetic_frames(4)), with_hires(synthetic_frames(2, seed=1)),
+                              tmp_path)
+    network, contents = load_perception_weights(result.weights, image_size=(32, 32))
+    assert network.config.input_scale == 2 and contents["image_size"] == [32, 32]
+
+
+def test_a_network_for_finer_images_refuses_frames_without_them_in_one_line(tmp_path):
+    config = tiny_config(network=dataclasses.replace(TINY_NETWORK, input_scale=2))
+    with pytest.raises(ConfigError, match=r"network.input_scale=2 reads 64x64 rgb_hires images of 32x32 frames; "
+                                          r"the dataset's train split holds no rgb_hires images: .*mode.hires_rgb=true"):
+        train_perception(config, synthetic_frames(2), synthetic_frames(1, seed=1), tmp_path)
+    with pytest.raises(ConfigError, match="the dataset's val split holds 32x32 rgb_hires images"):
+        train_perception(config, with_hires(synthetic_frames(2)), with_hires(synthetic_frames(1), scale=1), tmp_path)
 
 
 def test_frames_the_network_cannot_halve_enough_fail_in_one_line(tmp_path):

@@ -82,6 +82,29 @@ def test_only_the_asked_modalities_are_observed(backend):
         assert view.segmentation.max() < len(view.instance_ids)
 
 
+def test_rgb_hires_is_the_same_view_finer_and_changes_nothing_else(backend):
+    with _build(backend, hires_scale=2) as sim:
+        sim.reset(3, modalities=())
+        fine = sim.observe(("rgb_hires",))
+        assert fine.rgb_hires.shape == (2 * SIZE, 2 * SIZE, 3) and fine.rgb_hires.dtype == np.uint8
+        assert fine.rgb is None and fine.depth is None and sim.observe(("rgb",)).rgb_hires is None
+        both = sim.observe(("rgb", "depth", "segmentation", "rgb_hires"))
+        # the same view: each 2x2 block of the fine image averages to about the camera's pixel
+        pooled = both.rgb_hires.reshape(SIZE, 2, SIZE, 2, 3).mean(axis=(1, 3))
+        assert np.abs(pooled - both.rgb).mean() < 8.0
+    with _build(backend) as plain:
+        plain.reset(3, modalities=())
+        alone = plain.observe(("rgb", "depth", "segmentation"))
+    for modality in ("rgb", "depth", "segmentation"):
+        assert np.array_equal(getattr(both, modality), getattr(alone, modality))
+
+
+@pytest.mark.parametrize("scale", [0, 1.5, True, 640])
+def test_a_bad_hires_scale_fails_before_any_model_is_built(backend, scale):
+    with pytest.raises(ValueError, match="hires_scale must be an integer in 1..20"):
+        _build(backend, hires_scale=scale)
+
+
 def test_failures_are_results_and_count_as_steps(backend):
     with _build(backend) as sim:
         sim.reset(0, modalities=())
