@@ -194,7 +194,9 @@ def markdown(report: dict) -> str:
     vocabulary = next(v for v in (IQUAD, EQA) if v.name == report.get("vocabulary", IQUAD.name))
     scoring = SCORING[vocabulary.name]
     scenes = "rooms" if vocabulary is IQUAD else "houses"
-    lines = [f"Weights `{report['checkpoint']}`, {'x'.join(map(str, report['image_size']))} images; "
+    reads = f" (the network reads rgb_hires at {'x'.join(map(str, report['input_size']))})" \
+        if "input_size" in report else ""
+    lines = [f"Weights `{report['checkpoint']}`, {'x'.join(map(str, report['image_size']))} images{reads}; "
              f"unseen: {test['frames']} frames, {test['instances']} instances; seen: {val['frames']} frames, "
              f"{val['instances']} instances.", "",
              f"| | unseen {scenes} | seen {scenes} |", "|---|---|---|"]
@@ -243,6 +245,8 @@ def main() -> None:
     report: dict = {"checkpoint": Path(checkpoint).name, "image_size": list(detector.image_size), "splits": {}}
     if vocabulary is not IQUAD:  # the kitchens' report keeps its fields as they were
         report["vocabulary"] = vocabulary.name
+    if detector.input_scale > 1:  # and so do reports of networks that read the camera's image
+        report["input_size"] = [side * detector.input_scale for side in detector.image_size]
     for split, rooms in SCORING[vocabulary.name].splits.items():
         frames = FrameDataset(args.dataset, split, detector.image_size)
         truth, results, depth = predict_split(detector, frames, args.frames)
