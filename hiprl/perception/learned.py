@@ -145,12 +145,12 @@ class LearnedDetector:
     """
 
     def __init__(self, checkpoint: str | None = None, image_size: Sequence[int] | None = None,
-                 vocabulary: Vocabulary = IQUAD, hires_scale: int | None = None, min_pixels: int = 4,
-                 min_score: float = 0.2,
+                 vocabulary: Vocabulary = IQUAD, min_pixels: int = 4, min_score: float = 0.2,
                  min_receptacle_pixels: int | None = 16, min_receptacle_score: float | None = None,
                  centre_threshold: float = 0.1,
                  centre_kernel: int = 3, max_centres: int = 32,
-                 depth_estimator: DepthEstimator | None = None, depth_relative_error: float = 0.1):
+                 depth_estimator: DepthEstimator | None = None, depth_relative_error: float = 0.1,
+                 hires_scale: int | None = None):
         if min_pixels < 1:
             raise ValueError(f"min_pixels must be at least 1, got {min_pixels}")
         if min_receptacle_pixels is not None and min_receptacle_pixels < min_pixels:
