@@ -625,11 +625,10 @@ class FrameDataset(torch.utils.data.Dataset):
             raise IndexError(f"frame {index} of a {len(self)}-frame split")
         shard = bisect.bisect_right(self._starts, index) - 1
         arrays, i = self._shard(shard), index - self._starts[shard]
-        hires = {"rgb_hires": torch.from_numpy(arrays["rgb_hires"][i]).permute(2, 0, 1).float().div_(255)
-                 } if "rgb_hires" in arrays else {}
+        images = {key: torch.from_numpy(arrays[key][i]).permute(2, 0, 1).float().div_(255)
+                  for key in ("rgb", "rgb_hires") if key in arrays}
         return {
-            "rgb": torch.from_numpy(arrays["rgb"][i]).permute(2, 0, 1).float().div_(255),
-            **hires,
+            **images,
             "depth": torch.from_numpy(arrays["depth"][i].astype(np.float32)).unsqueeze(0),
             "classes": torch.from_numpy(arrays["classes"][i].astype(np.int64)),
             "instances": torch.from_numpy(arrays["instances"][i].astype(np.int64)),

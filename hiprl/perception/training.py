@@ -381,14 +381,16 @@ def train_perception(config: PerceptionTrainingConfig, train_frames: Dataset, va
         raise ConfigError(f"{image_size[0]}x{image_size[1]} frames: the network needs sides that are multiples of "
                           f"{config.network.downsampling} (2 ** its {len(config.network.stage_widths)} stages)")
     scale, rgb_key = config.network.input_scale, config.network.rgb_modality
-    wanted = [side * scale for side in image_size]
-    for split, frames in (("train", train_frames), ("val", val_frames)):
-        held = list(frames[0][rgb_key].shape[-2:]) if rgb_key in frames[0] else None
-        if held != wanted:
-            what = f"{held[0]}x{held[1]} {rgb_key} images" if held else f"no {rgb_key} images"
-            raise ConfigError(f"network.input_scale={scale} reads {wanted[0]}x{wanted[1]} {rgb_key} images of "
-                              f"{image_size[0]}x{image_size[1]} frames; the dataset's {split} split holds {what}: "
-                              f"make one with `{DATASET_COMMAND} mode.hires_rgb=true simulator.hires_scale={scale}`")
+    if scale > 1:  # the finer image must be there, at the scale the network reads
+        wanted = [side * scale for side in image_size]
+        for split, frames in (("train", train_frames), ("val", val_frames)):
+            held = list(frames[0][rgb_key].shape[-2:]) if rgb_key in frames[0] else None
+            if held != wanted:
+                what = f"{held[0]}x{held[1]} {rgb_key} images" if held else f"no {rgb_key} images"
+                raise ConfigError(f"network.input_scale={scale} reads {wanted[0]}x{wanted[1]} {rgb_key} images of "
+                                  f"{image_size[0]}x{image_size[1]} frames; the dataset's {split} split holds "
+                                  f"{what}: make one with `{DATASET_COMMAND} mode.hires_rgb=true "
+                                  f"simulator.hires_scale={scale}`")
     torch.set_num_threads(config.threads)
     torch.manual_seed(config.seed)
     network = PerceptionNetwork(config.network)

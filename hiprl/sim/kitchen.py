@@ -107,7 +107,7 @@ class KitchenSimulator:
                                             else UNIFORM_APPEARANCE), layout.receptacles)
 
     def _configure(self, width: int, height: int, modalities: Sequence[str], seg_backend: str,
-                   hires_scale: int = DEFAULT_HIRES_SCALE) -> None:
+                   hires_scale: int) -> None:
         """Check and keep the camera's settings (before any model is built: a bad one costs nothing)."""
         for name, value in (("width", width), ("height", height)):
             if not isinstance(value, (int, np.integer)) or not 1 <= value <= MAX_RESOLUTION:
