@@ -35,7 +35,7 @@ message).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -90,7 +90,8 @@ UNSEEN_PREFIX = "unseen-in|"
 DOORWAY_DEPTH_RATIO = 0.6
 #: Cells from a doorway frame's centre (either way) that its standing cell may be.
 DOORWAY_SEARCH = 1
-#: Walks to a location chosen on the map that may fail before its receptacle is unreachable.
+#: Locations chosen on the map for a receptacle that may fail (the walk there, or the act on it
+#: from there) before it is unreachable.
 MAP_POSE_ATTEMPTS = 3
 #: A pose chosen on the map sees the box's centre at least this far inside the image's edge.
 VIEW_MARGIN_DEGREES = 5.0
@@ -144,7 +145,8 @@ def _clear_of_obstacles(cells: np.ndarray) -> np.ndarray:
 
 
 def interaction_pose_near(view: KnowledgeView, receptacle: KnownReceptacle,
-                          reachable: np.ndarray | None = None) -> AgentPose | None:
+                          reachable: np.ndarray | None = None,
+                          excluded: Iterable[tuple[int, int]] = ()) -> AgentPose | None:
     """A pose on a free cell within reach of a receptacle's box, facing it, for
     receptacles the detector gave no interaction pose (no layout id); None where the map
     has no cell for it.
@@ -155,7 +157,8 @@ def interaction_pose_near(view: KnowledgeView, receptacle: KnownReceptacle,
     them come first: a cell the map walls off is a walk that fails, and its location leaves
     the plan. Among those, cells from which a heading of the grid has the box's centre in the
     frame come first: the nearest cell often sees it 40 degrees off every heading, outside
-    the image, where acting by image point finds nothing to act on."""
+    the image, where acting by image point finds nothing to act on. Cells of `excluded`
+    (where acting on this receptacle already failed) are never chosen."""
     space = view.space
     box = receptacle.record.box
     xs, zs = space.frame.cell_centres()
@@ -163,6 +166,9 @@ def interaction_pose_near(view: KnowledgeView, receptacle: KnownReceptacle,
     gap = np.hypot(np.maximum(np.maximum(box.min[0] - xs, xs - box.max[0]), 0),
                    np.maximum(np.maximum(box.min[2] - zs, zs - box.max[2]), 0))
     within_reach = gap <= INTERACTION_DISTANCE - GRID_SIZE
+    for cell in excluded:
+        if space.frame.contains(cell):
+            within_reach[space.frame.index(cell)] = False
     clear, free = _clear_of_obstacles(space.cells), space.cells == FREE
     walkable = reachable if reachable is not None else np.ones_like(free)
     bearing = np.degrees(np.arctan2(cx - xs, cz - zs))
@@ -234,7 +240,8 @@ class PlannerController:
         self.vocabulary = vocabulary  # the classes the scene's problems are typed in
         self.plans = 0
         self._failure = ""
-        self._unreached: dict[str, int] = {}  # failed walks to each receptacle's location
+        # Cells of the failed locations chosen on the map for each receptacle (`_note_failed_location`).
+        self._failed_cells: dict[str, list[tuple[int, int]]] = {}
         self._opened_at: dict[str, tuple[AgentPose, tuple[float, float]]] = {}  # pose and point of each opening
 
     # --- knowledge -> planning state ------------------------------------------------
@@ -376,7 +383,7 @@ class PlannerController:
             return known.record.interaction_pose
         if known.receptacle_class == DOORWAY:
             return doorway_pose(self.view, known, here)
-        return interaction_pose_near(self.view, known, reachable)
+        return interaction_pose_near(self.view, known, reachable, self._failed_cells.get(known.record_id, ()))
 
     def _plan(self):
         goal = self.view.goal
@@ -396,15 +403,30 @@ class PlannerController:
 
     # --- acting -------------------------------------------------------------------------
 
-    def _note_unreached(self, receptacle_id: str) -> None:
-        """A walk to a receptacle's location failed. A location this controller chose on the
-        map (`interaction_pose_near`) is a guess that the map refines as the agent walks
-        (a refused step marks its cell): the next plan picks another, up to
-        `MAP_POSE_ATTEMPTS` times; a location the detector gave is final."""
+    def _note_failed_location(self, receptacle_id: str, cell: tuple[int, int], final: bool = False) -> None:
+        """The walk to a receptacle's location at `cell` failed, or acting on it from there did.
+        A location this controller chose on the map (`interaction_pose_near`) is a guess: the
+        map refines as the agent walks (a refused step marks its cell), and from another cell
+        the detector may see the receptacle it missed, or see it nearer. So the next plan picks
+        another cell, never this one, up to `MAP_POSE_ATTEMPTS` times; a location the detector
+        gave is final, as is a `final` failure."""
         known = self.view.receptacle(receptacle_id)
-        self._unreached[receptacle_id] = self._unreached.get(receptacle_id, 0) + 1
-        if known.record.interaction_pose is not None or self._unreached[receptacle_id] >= MAP_POSE_ATTEMPTS:
+        failed = self._failed_cells.setdefault(receptacle_id, [])
+        failed.append(cell)
+        if final or known.record.interaction_pose is not None or len(failed) >= MAP_POSE_ATTEMPTS:
             self.writer.set_status(receptacle_id, unreachable=True)
+
+    def _note_failed_pickup(self, object_id: str, container: str | None) -> None:
+        """A pickup failed. From another cell of its receptacle's location chosen on the map,
+        the object may be seen, or seen nearer (`_note_failed_location`); the object is given
+        up once its receptacle is, or at once where the location is not a guess (the
+        detector's, or where the agent opened the receptacle)."""
+        record = self.view.receptacle(container).record if container is not None else None
+        if record is not None and record.interaction_pose is None and container not in self._opened_at:
+            self._note_failed_location(container, self.actor.pose.cell)
+            if not self.view.receptacle(container).status.unreachable:
+                return
+        self.writer.abandon_object(object_id)
 
     def _target(self, record, record_class: str) -> dict | None:
         """How an interaction names a record's object: by the detector's id when it knows one
@@ -435,7 +457,7 @@ class PlannerController:
             self._failure = result.reason
             for receptacle_id in plan.receptacles_at.get(action.end, []):
                 if not result.arrived:
-                    self._note_unreached(receptacle_id)
+                    self._note_failed_location(receptacle_id, plan.locations[action.end].cell)
                     continue
                 known = self.view.receptacle(receptacle_id)
                 if not known.record.openable or known.status.opened:
@@ -452,7 +474,7 @@ class PlannerController:
             else:
                 target = self._target(known.record, known.receptacle_class)
             if target is None:
-                self.writer.set_status(action.receptacle, unreachable=True)
+                self._note_failed_location(action.receptacle, self.actor.pose.cell)
                 self._failure = "nothing of it in view to act on"
                 return False
             step = self.actor.step(type(action).__name__, **target)
@@ -484,22 +506,21 @@ class PlannerController:
                 opened = ALREADY[step.error]
                 self.writer.set_status(action.receptacle, opened=opened, **({"checked": True} if opened else {}))
             elif not step.success:
-                self.writer.set_status(action.receptacle, unreachable=True)
+                self._note_failed_location(action.receptacle, self.actor.pose.cell, final=at_opening_point)
             return step.success
         if isinstance(action, PickupObject):
             known = self.view.object(action.obj)
             target = self._target(known.record, known.object_class)
             if target is None:
-                self.writer.abandon_object(action.obj)
                 self._failure = "nothing of it in view to act on"
-                return False
-            step = self.actor.step("PickupObject", **target)
-            self._failure = step.error
-            if step.success:
-                self.writer.pick_up(action.obj)
             else:
-                self.writer.abandon_object(action.obj)
-            return step.success
+                step = self.actor.step("PickupObject", **target)
+                self._failure = step.error
+                if step.success:
+                    self.writer.pick_up(action.obj)
+                    return True
+            self._note_failed_pickup(action.obj, known.container)
+            return False
         raise ValueError(f"the planner controller cannot execute {action!r}")
 
     def run(self, max_steps: int | None = None) -> PlannerResult:

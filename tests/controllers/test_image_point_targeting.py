@@ -12,7 +12,7 @@ from hiprl.controllers import NavigationConfig, PlannerOnlyAgent
 from hiprl.controllers.planner import MAP_POSE_ATTEMPTS, interaction_pose_near
 from hiprl.knowledge import FREE, OCCUPIED, Box3D, GridFrame, KnowledgeState
 from hiprl.perception import GroundTruthDetector
-from hiprl.planning import CloseObject, FastDownwardPlanner, OpenObject
+from hiprl.planning import CloseObject, FastDownwardPlanner, OpenObject, PickupObject
 from hiprl.sim.layout import load_layout
 from hiprl.sim.types import FIELD_OF_VIEW, AgentPose
 from hiprl.tasks.vsp import VSPEpisode
@@ -141,14 +141,66 @@ def test_an_interaction_pose_on_the_map_has_the_box_in_the_frame():
     assert not any(_sees_centre(AgentPose(x=1.25, z=1.25, rotation=r, horizon=30), box) for r in (0, 90))
 
 
-def test_a_location_chosen_on_the_map_is_retried_before_its_receptacle_is_unreachable():
+def test_an_interaction_pose_on_the_map_is_never_a_cell_that_failed():
+    frame = GridFrame(origin=(0, 0), shape=(10, 10))
+    cells = np.full(frame.shape, FREE, dtype=np.int8)
+    cells[:, 8:] = OCCUPIED
+    box = Box3D((1.0, 0.0, 2.0), (1.5, 0.9, 2.25))
+    view, record_id = _knowledge_with(cells, frame, box)
+    first = interaction_pose_near(view, view.receptacle(record_id))
+    second = interaction_pose_near(view, view.receptacle(record_id), excluded=[first.cell])
+    assert second.cell != first.cell and frame.index(second.cell)[1] == 6  # the next clear cell in reach
+    everywhere = [frame.cell((a, b)) for a in range(10) for b in range(10)]
+    assert interaction_pose_near(view, view.receptacle(record_id), excluded=everywhere) is None
+
+
+def _location_of(run, record_id):
+    _, poses, receptacles_at = run.planner.planning_state()
+    return next((poses[name] for name, records in receptacles_at.items() if record_id in records), None)
+
+
+def test_a_location_chosen_on_the_map_is_retried_elsewhere_before_its_receptacle_is_unreachable():
     _sim, run, record_id = _episode_facing(receptacle("Cabinet"))
     assert run.knowledge.view.receptacle(record_id).record.interaction_pose is None  # chosen on the map
+    tried = []
     for _ in range(MAP_POSE_ATTEMPTS - 1):
-        run.planner._note_unreached(record_id)
+        location = _location_of(run, record_id)
+        assert location is not None and location.cell not in tried
+        tried.append(location.cell)
+        run.planner._note_failed_location(record_id, location.cell)
         assert not run.knowledge.view.receptacle(record_id).status.unreachable
-    run.planner._note_unreached(record_id)
+    run.planner._note_failed_location(record_id, _location_of(run, record_id).cell)
     assert run.knowledge.view.receptacle(record_id).status.unreachable
+    assert _location_of(run, record_id) is None  # left out of the problem
+
+
+def test_an_act_that_finds_nothing_in_view_is_tried_from_another_cell():
+    # A learned detector misses what it missed from one cell, the same way every time it looks
+    # from there; from another cell it may see the door. One miss must not give the door up.
+    _sim, run, record_id = _episode_facing(receptacle("Cabinet"))
+    here = run.planner.actor.pose
+    run.planner.observer.point_at = lambda object_class, box: None  # the view shows nothing of it
+    assert not run.planner._execute(OpenObject("agent0", "here", record_id), None)
+    assert run.planner._failure == "nothing of it in view to act on"
+    assert not run.knowledge.view.receptacle(record_id).status.unreachable
+    assert _location_of(run, record_id).cell != here.cell
+
+
+def test_a_failed_act_at_a_location_the_detector_gave_is_final():
+    # GT perception's locations are the layout's: nothing to guess again, as before retries.
+    counter = receptacle("TableTop")
+    sim = FakeKitchen(SCENE, contents={"Apple|1": counter.object_id}, start=counter.opening_pose)
+    task = VSPEpisode(SCENE, 0, "Put an apple in a cabinet.", "Apple", "Cabinet")
+    agent = PlannerOnlyAgent(planner=FAST, perception=GroundTruthDetector(), navigation=NavigationConfig(mode="gt"))
+    run = agent._episode(sim, task, agent.perception, agent.navigation, receptacles_known=False)
+    run.observer.look()
+    (apple,) = [o for o in run.knowledge.view.objects() if o.object_class == "Apple"]
+    assert run.knowledge.view.receptacle(apple.container).record.interaction_pose is not None
+    run.planner._note_failed_pickup(apple.record_id, apple.container)
+    assert apple.record_id in run.knowledge.view.abandoned_objects
+    assert not run.knowledge.view.receptacle(apple.container).status.unreachable
+    run.planner._note_failed_location(apple.container, counter.opening_pose.cell)
+    assert run.knowledge.view.receptacle(apple.container).status.unreachable
 
 
 def test_a_door_is_closed_where_it_was_opened():
@@ -202,3 +254,26 @@ def test_a_door_that_uncovers_another_at_its_point_is_closed_by_a_fresh_look():
     assert run.planner._execute(CloseObject("agent0", "here", record_id), None), run.planner._failure
     assert not sim.opened and door_point != stored
     assert not run.knowledge.view.receptacle(record_id).status.opened
+
+
+def test_a_pickup_that_fails_is_tried_from_another_cell_before_the_object_is_given_up():
+    counter = receptacle("TableTop")
+    sim = FakeKitchen(SCENE, contents={"Apple|1": counter.object_id}, start=counter.opening_pose)
+    task = VSPEpisode(SCENE, 0, "Put an apple in a cabinet.", "Apple", "Cabinet")
+    agent = planner_only()
+    run = agent._episode(sim, task, agent.perception, agent.navigation, receptacles_known=False)
+    run.observer.look()
+    (apple,) = [o for o in run.knowledge.view.objects() if o.object_class == "Apple"]
+    counter_id = apple.container
+    run.planner.observer.point_at = lambda object_class, box: None  # the view shows nothing of it
+    pickup = PickupObject("agent0", "here", apple.record_id, counter_id)
+    for attempt in range(MAP_POSE_ATTEMPTS):
+        location = _location_of(run, counter_id)
+        assert run.planner.navigator.go_to(location).arrived
+        assert apple.record_id not in run.knowledge.view.abandoned_objects
+        assert not run.planner._execute(pickup, None)
+        assert run.planner._failure == "nothing of it in view to act on"
+        if attempt < MAP_POSE_ATTEMPTS - 1:
+            assert _location_of(run, counter_id).cell != location.cell  # the counter's location moved
+    assert apple.record_id in run.knowledge.view.abandoned_objects
+    assert run.knowledge.view.receptacle(counter_id).status.unreachable
