@@ -22,9 +22,10 @@ container): replanning would start from the state the plan already
 expected, so it would only cost time.
 
 With a detector that knows no ids (a learned one), the Planner chooses where to stand
-on its own map (`interaction_pose_near`; in a doorway's opening, `doorway_pose`), names targets by image point (the Observer's),
-retries a location chosen on the map that it could not reach, and believes the simulator's
-"already open" and "already closed"; a door it opened at a point it closes at that point.
+on its own map (`interaction_pose_near`; in a doorway's opening, `doorway_pose`), names
+targets by image point (the Observer's), tries another cell where walking to such a
+location or acting from it failed, and believes the simulator's "already open" and
+"already closed"; a door it opened at a point it closes at that point.
 
 It returns, as a status and never an exception: goal_reached (the goal holds:
 the planner's empty plan), impossible (unsolvable from what is known),
