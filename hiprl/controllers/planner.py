@@ -409,8 +409,9 @@ class PlannerController:
         A location this controller chose on the map (`interaction_pose_near`) is a guess: the
         map refines as the agent walks (a refused step marks its cell), and from another cell
         the detector may see the receptacle it missed, or see it nearer. So the next plan picks
-        another cell, never this one, up to `MAP_POSE_ATTEMPTS` times; a location the detector
-        gave is final, as is a `final` failure."""
+        another cell, never this one, up to `MAP_POSE_ATTEMPTS` times. A location the detector
+        gave is final, and so is one that is `final` for another reason (where the agent opened
+        the receptacle, which it must close from there)."""
         known = self.view.receptacle(receptacle_id)
         failed = self._failed_cells.setdefault(receptacle_id, [])
         failed.append(cell)
