@@ -4,9 +4,13 @@ and every way a planner can fail is a status, never an exception."""
 from __future__ import annotations
 
 import os
+import signal
 import stat
+import subprocess
+import sys
 import time
 from dataclasses import replace
+from pathlib import Path
 
 import pytest
 from conftest import validate
@@ -183,3 +187,41 @@ def test_unknown_planner_name_lists_the_valid_ones():
         get_planner("metric_ff")
     with pytest.raises(ValueError, match="planner 'fast_downward'"):
         get_planner("fast_downward", serach="astar(blind())")
+
+
+def test_translator_worker_ends_with_its_parent(tmp_path):
+    """A parent killed outright leaves no translator worker behind, even while a process forked
+    from it (as evaluation workers are) still holds the worker's request pipe open."""
+    script = tmp_path / "parent.py"
+    script.write_text(
+        "import os, signal, time\n"
+        "from hiprl.planning import FastDownwardPlanner\n"
+        "planner = FastDownwardPlanner()\n"
+        "sibling = os.fork()\n"
+        "if sibling == 0:  # off the test's output pipe, which it would hold open\n"
+        "    null = os.open(os.devnull, os.O_WRONLY)\n"
+        "    os.dup2(null, 1)\n"
+        "    os.dup2(null, 2)\n"
+        "    time.sleep(60)\n"
+        "    os._exit(0)\n"
+        "print(planner._worker._process.pid, sibling, flush=True)\n"
+        "os.kill(os.getpid(), signal.SIGKILL)\n"
+    )
+    killed = subprocess.run([sys.executable, str(script)], check=False, capture_output=True, text=True, timeout=60)
+    worker, sibling = map(int, killed.stdout.split())
+    try:
+        deadline = time.monotonic() + 15
+        while time.monotonic() < deadline and _alive(worker):
+            time.sleep(0.2)
+        assert not _alive(worker)
+    finally:
+        os.kill(sibling, signal.SIGKILL)
+
+
+def _alive(pid: int) -> bool:
+    """Running, or stopped: not gone and not a zombie (an orphan's end waits for init to reap it)."""
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except FileNotFoundError:
+        return False
+    return state != "Z"

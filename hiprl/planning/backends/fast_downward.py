@@ -290,7 +290,7 @@ class _TranslatorWorker:
         self._owner = os.getpid()
         try:
             self._process = start_process(
-                [sys.executable, str(_WORKER_SCRIPT)],
+                [sys.executable, str(_WORKER_SCRIPT), str(self._owner)],  # its parent: it ends with it
                 memory_limit_mb=self.memory_limit_mb,
                 stdin=subprocess.PIPE,
                 stdout=subprocess.PIPE,

@@ -1,12 +1,14 @@
 """A long-lived Fast Downward translator: one request a line on stdin, one JSON reply a line on stdout.
 
 Started by the fast_downward backend as a child process (run as a script, so
-that importing it costs only the translator's own modules), it pays Python's
+that importing it costs only the translator's own modules, with the parent's
+pid as its one argument), it pays Python's
 start-up and the translator's imports once instead of at every call. A
 request is {"domain": path, "problem": path, "sas": path, "options": [...]};
 the reply is {"code": exit code as the translator would have it, "output": its
 last lines, "irrelevant": the facts of the variables it dropped as irrelevant}.
-The parent kills it on a timeout and starts a new one when needed.
+The parent kills it on a timeout and starts a new one when needed; it ends by
+itself when its parent does (`_end_with_parent`).
 
 It also grounds quantified conditional effects faster than the translator does
 on its own (`_ground_quantified_effects`): the output is the same task, byte for
@@ -19,11 +21,15 @@ import contextlib
 import gc
 import io
 import json
+import os
 import sys
+import threading
+import time
 import traceback
 from pathlib import Path
 
 _INPUT_ERROR, _OUT_OF_MEMORY, _CRITICAL_ERROR = 31, 20, 30
+_PARENT_CHECK_SECONDS = 1.0
 
 
 def translate(request: dict) -> dict:
@@ -165,7 +171,23 @@ def _ground_quantified_effects() -> None:
     effects.Effect.instantiate = instantiate
 
 
+def _end_with_parent(parent: int) -> None:
+    """Exit once the process that started this one (pid `parent`) has ended. End of file on
+    stdin is not enough: a process forked from the parent after this worker started (an
+    evaluation or training worker) inherits the request pipe's write end and keeps it open
+    after the parent dies. An orphan is re-parented, so its parent id changes; the parent
+    passes its pid because it may be gone before this line runs."""
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(_PARENT_CHECK_SECONDS)
+        os._exit(0)
+
+    threading.Thread(target=watch, name="end-with-parent", daemon=True).start()
+
+
 def serve() -> None:
+    _end_with_parent(int(sys.argv[1]) if len(sys.argv) > 1 else os.getppid())
     # Run as a script, this file's folder comes first on sys.path, and its neighbour
     # fast_downward.py would hide the translator's `fast_downward` package.
     if sys.path and sys.path[0] == str(Path(__file__).resolve().parent):
