@@ -19,7 +19,7 @@ import argparse
 from collections import Counter
 
 import numpy as np
-from quality import rgb_of
+from quality import dataset_image, rgb_of
 
 from hiprl.ontology import IQUAD
 from hiprl.perception.dataset import FrameDataset
@@ -48,7 +48,7 @@ def split_outcomes(detector: LearnedDetector, frames: FrameDataset, every: int) 
     counts: Counter = Counter()
     for index in range(0, len(frames), every):
         frame = frames[index]
-        instances, _ = detector.predict(rgb_of(frame, detector.rgb_modality), float(frame["pose"][3]), camera)
+        instances, _ = detector.predict(rgb_of(frame, dataset_image(detector)), float(frame["pose"][3]), camera)
         classes, labels = frame["classes"].numpy(), frame["instances"].numpy()
         truths = [labels == label for label in np.unique(labels[labels > 0])]
         truths = [mask for mask in truths if np.bincount(classes[mask]).argmax() == cabinet]
@@ -69,7 +69,7 @@ def main() -> None:
     print("| split | cabinets | " + " | ".join(OUTCOMES) + " |")
     print("|---|---|" + "---|" * len(OUTCOMES))
     for split, name in (("test", "unseen rooms"), ("val", "seen rooms")):
-        counts = split_outcomes(detector, FrameDataset(args.dataset, split, detector.image_size), args.every)
+        counts = split_outcomes(detector, FrameDataset(args.dataset, split, detector.output_size), args.every)
         total = sum(counts.values())
         print(f"| {name} | {total} | " + " | ".join(f"{counts[o] / total:.1%}" for o in OUTCOMES) + " |")
 

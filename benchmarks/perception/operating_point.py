@@ -127,7 +127,7 @@ def main() -> None:
                for label, classes in scoring.groups.values()}
     report: dict = {"checkpoint": Path(checkpoint).name, "groups": list(groups), "splits": {}}
     for split, rooms in scoring.splits.items():
-        truth, results, _ = predict_split(detector, FrameDataset(args.dataset, split, detector.image_size), args.frames)
+        truth, results, _ = predict_split(detector, FrameDataset(args.dataset, split, detector.output_size), args.frames)
         for result, area in zip(results, _areas(results), strict=True):
             result["area"] = area
         report["splits"][split] = {"rooms": rooms, "frames": len(truth["images"]),

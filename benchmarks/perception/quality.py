@@ -73,9 +73,15 @@ def _rle(mask: np.ndarray) -> dict:
 
 
 def rgb_of(frame: dict, modality: str = "rgb") -> np.ndarray:
-    """A dataset frame's image as the simulator renders it, (H, W, 3) uint8: the camera's, or
-    with modality="rgb_hires" the finer one (a detector's `rgb_modality`)."""
+    """A dataset frame's image as the simulator renders it, (H, W, 3) uint8: the frame's own, or
+    with modality="rgb_hires" the finer one (`dataset_image`)."""
     return (frame[modality].permute(1, 2, 0).numpy() * 255).round().astype(np.uint8)
+
+
+def dataset_image(detector: LearnedDetector) -> str:
+    """Which image of a dataset whose labels are at the detector's `output_size` its network
+    reads: `rgb`, or `rgb_hires` where it reads a finer image than it outputs."""
+    return detector.network.config.label_rgb_key
 
 
 def categories(vocabulary: Vocabulary) -> list[dict]:
@@ -86,12 +92,13 @@ def predict_split(detector: LearnedDetector, frames: FrameDataset, limit: int | 
     """COCO ground truth and results for a split, and the depth errors' sums."""
     height, width = detector.image_size
     camera = intrinsics(width, height)
+    height, width = detector.output_size  # what the masks and the frames' labels are
     images, annotations, results = [], [], []
     depth_sums = {"abs_rel": 0.0, "squared": 0.0, "delta1": 0, "pixels": 0}
     count = len(frames) if limit is None else min(limit, len(frames))
     for index in range(count):
         frame = frames[index]
-        instances, depth = detector.predict(rgb_of(frame, detector.rgb_modality), float(frame["pose"][3]), camera)
+        instances, depth = detector.predict(rgb_of(frame, dataset_image(detector)), float(frame["pose"][3]), camera)
         images.append({"id": index, "height": height, "width": width})
         classes, labels = frame["classes"].numpy(), frame["instances"].numpy()
         for label in np.unique(labels[labels > 0]):
@@ -169,11 +176,11 @@ def inference_ms(detector: LearnedDetector, frames: FrameDataset, repeats: int) 
         camera = intrinsics(width, height)
         frame = frames[0]
         for _ in range(10):
-            detector.predict(rgb_of(frame, detector.rgb_modality), float(frame["pose"][3]), camera)
+            detector.predict(rgb_of(frame, dataset_image(detector)), float(frame["pose"][3]), camera)
         times = []
         for index in range(repeats):
             frame = frames[index % len(frames)]
-            rgb = rgb_of(frame, detector.rgb_modality)
+            rgb = rgb_of(frame, dataset_image(detector))
             start = time.perf_counter()
             detector.predict(rgb, float(frame["pose"][3]), camera)
             times.append((time.perf_counter() - start) * 1000)
@@ -196,6 +203,8 @@ def markdown(report: dict) -> str:
     scenes = "rooms" if vocabulary is IQUAD else "houses"
     reads = f" (the network reads rgb_hires at {'x'.join(map(str, report['input_size']))})" \
         if "input_size" in report else ""
+    if "output_size" in report:
+        reads += f", masks and depth scored at {'x'.join(map(str, report['output_size']))}"
     lines = [f"Weights `{report['checkpoint']}`, {'x'.join(map(str, report['image_size']))} images{reads}; "
              f"unseen: {test['frames']} frames, {test['instances']} instances; seen: {val['frames']} frames, "
              f"{val['instances']} instances.", "",
@@ -247,8 +256,10 @@ def main() -> None:
         report["vocabulary"] = vocabulary.name
     if detector.input_scale > 1:  # and so do reports of networks that read the camera's image
         report["input_size"] = [side * detector.input_scale for side in detector.image_size]
+    if detector.output_scale > 1:  # or predict at its size
+        report["output_size"] = list(detector.output_size)
     for split, rooms in SCORING[vocabulary.name].splits.items():
-        frames = FrameDataset(args.dataset, split, detector.image_size)
+        frames = FrameDataset(args.dataset, split, detector.output_size)
         truth, results, depth = predict_split(detector, frames, args.frames)
         pixels = max(depth["pixels"], 1)
         report["splits"][split] = {
@@ -258,7 +269,7 @@ def main() -> None:
                       "delta1": depth["delta1"] / pixels}}
         print(f"{split}: {json.dumps(report['splits'][split]['masks']['all'])} depth "
               f"{json.dumps(report['splits'][split]['depth'])}", flush=True)
-    report["inference"] = inference_ms(detector, FrameDataset(args.dataset, "test", detector.image_size),
+    report["inference"] = inference_ms(detector, FrameDataset(args.dataset, "test", detector.output_size),
                                        args.timing_frames)
     print(f"inference: {json.dumps(report['inference'])}")
     if args.out:

@@ -1,7 +1,8 @@
 # Train the perception network (classes, instances and depth from RGB) on a frame dataset's
 # train split, validating on its val split every epoch. dataset: the folder that
 # `python -m hiprl mode=dataset` wrote (its frames must be of the simulator's size, which the
-# weights are then for; the network predicts the classes its manifest lists, IQUAD's or EQA's).
+# weights are then for, times network.output_scale; the network predicts the classes its
+# manifest lists, IQUAD's or EQA's).
 # Hyperparameters: conf/perception_training/<settings>.yaml;
 # override one with `+mode.training.epochs=5` (or `+mode.training.network.stem_width=24`).
 # A run on an output directory that already holds a checkpoint resumes from it, so name one:

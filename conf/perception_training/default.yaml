@@ -29,7 +29,10 @@ network:
   stage_blocks: [1, 2, 2, 2]  # residual blocks per stage
   decoder_widths: [64, 48, 32]     # up-projections, coarsest first
   segmentation_head_blocks: 0 # 3x3 residual blocks at full resolution before the class and instance outputs
-  input_scale: 1              # the image read is this times the outputs' size (2: rgb_hires, mode.hires_rgb datasets)
+  input_scale: 1              # the image read is this times the camera's size (2: rgb_hires, mode.hires_rgb datasets)
+  space_to_depth: false       # input_scale > 1: read the image's blocks as channels of a camera-sized image (cheaper)
+  output_scale: 1             # masks and depth at this times the camera's size, as sub-pixels (at most input_scale;
+                              # 2: a dataset rendered at twice the simulator's size, simulator.height=128 simulator.width=128)
   initial_depth: 2.0          # metres: where the depth output starts
   offset_unit: 8.0            # pixels per unit of the raw offset output
 checkpoint_every: 200         # steps (and every epoch's end)

@@ -127,7 +127,9 @@ class LearnedDetector:
     package for `vocabulary`). `image_size`: (height, width) the simulator
     renders; the weights must be for that size. Weights whose network reads
     `rgb_hires` (`input_scale` > 1) ask the simulator for that instead of
-    `rgb`, and are refused where `hires_scale`, the simulator's, differs. `vocabulary`: the classes of the
+    `rgb`, and are refused where `hires_scale`, the simulator's, differs; weights whose masks and
+    depth are finer than the camera (`output_scale` > 1) lift masks at that size, and every size
+    in pixels below stays in the camera's pixels (scaled to the outputs'). `vocabulary`: the classes of the
     simulator's scenes (the config reads it from the simulator's class,
     hiprl.perception.labels.simulator_vocabulary); the weights must be for them,
     and detections are named in them. Instances below `min_score` (centre
@@ -177,15 +179,22 @@ class LearnedDetector:
         # The image the network reads: the camera's, or its rgb_hires at input_scale times the size.
         self.input_scale = network.config.input_scale
         self.rgb_modality = network.config.rgb_modality
+        # Masks and depth at output_scale times the image size: an area in the camera's pixels
+        # covers output_scale ** 2 of theirs, a window output_scale times as many a side.
+        self.output_scale = network.config.output_scale
+        self.output_size: tuple[int, int] = (self.image_size[0] * self.output_scale,
+                                             self.image_size[1] * self.output_scale)
         if self.input_scale > 1 and hires_scale is not None and hires_scale != self.input_scale:
             raise CheckpointError(f"{self.checkpoint} reads rgb_hires at {self.input_scale}x the camera's size, "
                                   f"the simulator renders it at {hires_scale}x: set simulator.hires_scale="
                                   f"{self.input_scale}")
         self.depth_modalities: tuple[str, ...] = (self.rgb_modality,)
-        self.min_pixels, self.min_score = min_pixels, min_score
-        self.min_receptacle_pixels = min_pixels if min_receptacle_pixels is None else min_receptacle_pixels
+        area = self.output_scale ** 2
+        self.min_pixels, self.min_score = min_pixels * area, min_score
+        self.min_receptacle_pixels = self.min_pixels if min_receptacle_pixels is None else min_receptacle_pixels * area
         self.min_receptacle_score = min_score if min_receptacle_score is None else min_receptacle_score
-        self.centre_threshold, self.centre_kernel, self.max_centres = centre_threshold, centre_kernel, max_centres
+        self.centre_threshold, self.max_centres = centre_threshold, max_centres
+        self.centre_kernel = centre_kernel // 2 * 2 * self.output_scale + 1
         self.depth_estimator = depth_estimator
         self.depth_relative_error = depth_relative_error
         extra = () if depth_estimator is None else tuple(depth_estimator.depth_modalities)
@@ -197,7 +206,8 @@ class LearnedDetector:
     def predict(self, rgb: np.ndarray, horizon: float, intrinsics: Intrinsics) -> tuple[list[Instance], np.ndarray]:
         """The instances of one (sH, sW, 3) uint8 image (s the weights' `input_scale`, (H, W) their
         `image_size`) taken at camera pitch `horizon` (degrees, down) by the camera whose
-        `intrinsics` at (H, W) these are, and its predicted z-depth (H, W) in metres."""
+        `intrinsics` at (H, W) these are, and its predicted z-depth in metres; masks and depth
+        are at `output_size`, (oH, oW), o the weights' `output_scale`."""
         scale = self.input_scale
         size = (self.image_size[0] * scale, self.image_size[1] * scale)
         if rgb.shape != (*size, 3):
@@ -224,14 +234,14 @@ class LearnedDetector:
         self._last = (observation, rgb, instances, depth)
         return instances, depth
 
-    def _camera_rgb(self, observation: Observation) -> np.ndarray:
+    def _rgb_at_outputs(self, observation: Observation) -> np.ndarray:
         """The view at the masks' size, whose pixels a detection's colour is read from: the
-        camera's image, or the network's rgb_hires averaged over each mask pixel's block."""
-        if self.input_scale == 1 or observation.rgb is not None:
+        image the network read, the camera's, or rgb_hires averaged over each mask pixel's block."""
+        if self.input_scale == self.output_scale:
+            return getattr(observation, self.rgb_modality)
+        if self.output_scale == 1 and observation.rgb is not None:
             return observation.rgb
-        (height, width), scale = self.image_size, self.input_scale
-        blocks = observation.rgb_hires.reshape(height, scale, width, scale, 3).astype(np.float32)
-        return blocks.mean(axis=(1, 3)).round().astype(np.uint8)
+        return _block_mean(observation.rgb_hires, self.input_scale // self.output_scale).round().astype(np.uint8)
 
     def detect(self, observation: Observation, intrinsics: Intrinsics) -> list[Detection]:
         instances, depth = self._predicted(observation, intrinsics)
@@ -239,7 +249,10 @@ class LearnedDetector:
             depth = self.depth_estimator.depth(observation, intrinsics)
             if depth is None:
                 raise ValueError("the learned detector's depth_estimator gave no depth for this observation")
-        detections, rgb = [], self._camera_rgb(observation)
+            if self.output_scale > 1:  # the camera's depth, nearest-neighbour, under the finer masks
+                depth = np.repeat(np.repeat(depth, self.output_scale, axis=0), self.output_scale, axis=1)
+        output_intrinsics = tuple(value * self.output_scale for value in intrinsics)
+        detections, rgb = [], self._rgb_at_outputs(observation)
         for instance in instances:
             object_class = self.classes[instance.object_class]
             receptacle = is_receptacle_class(object_class)
@@ -248,7 +261,7 @@ class LearnedDetector:
             instance_pixels = np.flatnonzero(instance.mask)
             if receptacle and instance_pixels.size < self.min_receptacle_pixels:
                 continue
-            lifted = box_of_pixels(instance_pixels, depth, observation.pose, intrinsics, self.min_pixels)
+            lifted = box_of_pixels(instance_pixels, depth, observation.pose, output_intrinsics, self.min_pixels)
             if lifted is not None:
                 box, pixels, _ = lifted
                 detections.append(Detection(object_class, box, instance.score, pixels,
@@ -257,5 +270,14 @@ class LearnedDetector:
         return detections
 
     def depth(self, observation: Observation, intrinsics: Intrinsics) -> np.ndarray:
-        """The predicted (H, W) float32 z-depth in metres of the observation's view."""
-        return self._predicted(observation, intrinsics)[1]
+        """The predicted (H, W) float32 z-depth in metres of the observation's view, at the
+        camera's size (finer outputs averaged over each camera pixel's block)."""
+        depth = self._predicted(observation, intrinsics)[1]
+        return depth if self.output_scale == 1 else _block_mean(depth, self.output_scale)
+
+
+def _block_mean(image: np.ndarray, scale: int) -> np.ndarray:
+    """(H, W, ...) float32 means over `scale` x `scale` blocks of an (sH, sW, ...) image."""
+    height, width = image.shape[0] // scale, image.shape[1] // scale
+    blocks = image.reshape(height, scale, width, scale, *image.shape[2:]).astype(np.float32)
+    return blocks.mean(axis=(1, 3))

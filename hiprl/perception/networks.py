@@ -21,7 +21,10 @@ up-projection blocks (upsample, two 3x3 convolutions, a projected shortcut,
 and the encoder's features at that level added in), then a light
 full-resolution head mixes in the stem's features, so that a small object of
 a few pixels keeps sharp edges without paying for 3x3 convolutions at full
-resolution.
+resolution. Reading a finer image than the camera's (`input_scale`, the
+simulator's `rgb_hires`), the network can predict at its size too
+(`output_scale`): the head then gives each camera pixel's sub-pixels, so the
+trunk's work stays that of the camera's size.
 
 Why centres and offsets for instances: a kitchen's cabinets and drawers are
 one class, touch each other and are often coplanar, so connected components
@@ -69,6 +72,16 @@ class PerceptionNetworkConfig:
     # door seams that the camera's image blurs away still reach the network (the simulator's
     # `rgb_hires`). 1: the image is the outputs' size.
     input_scale: int = 1
+    # With input_scale > 1: the stem reads each input_scale x input_scale block of the image as
+    # channels of one camera-sized image (a pixel unshuffle) and runs its one 3x3 convolution
+    # there, instead of a 3x3 convolution at the image's size and strided ones down to the
+    # camera's; nothing then works at the finer size, which halves a training step at 2x.
+    space_to_depth: bool = False
+    # The outputs are this many times the camera's size (a power of two, at most input_scale),
+    # as sub-pixels: each decoder's head predicts output_scale ** 2 values a camera pixel, one
+    # for each finer pixel within it (a pixel shuffle), so a fork two pixels wide in rgb_hires
+    # can be two pixels wide in its mask. 1: masks and depth at the camera's size.
+    output_scale: int = 1
     initial_depth: float = 2.0  # metres: the depth output starts here (a typical distance in a kitchen)
     offset_unit: float = 8.0  # pixels per unit of the raw offset output: targets span tens of pixels
 
@@ -81,9 +94,18 @@ class PerceptionNetworkConfig:
         if not isinstance(self.segmentation_head_blocks, int) or self.segmentation_head_blocks < 0:
             raise ConfigError(f"network.segmentation_head_blocks={self.segmentation_head_blocks!r}: "
                               "expected a whole number, 0 or more")
-        scale = self.input_scale
-        if isinstance(scale, bool) or not isinstance(scale, int) or scale < 1 or scale & (scale - 1):
-            raise ConfigError(f"network.input_scale={scale!r}: expected a power of two (1, 2, 4, ...)")
+        for name in ("input_scale", "output_scale"):
+            scale = getattr(self, name)
+            if isinstance(scale, bool) or not isinstance(scale, int) or scale < 1 or scale & (scale - 1):
+                raise ConfigError(f"network.{name}={scale!r}: expected a power of two (1, 2, 4, ...)")
+        if self.output_scale > self.input_scale:
+            raise ConfigError(f"network.output_scale={self.output_scale}: outputs cannot be finer than the image "
+                              f"read (network.input_scale={self.input_scale})")
+        if not isinstance(self.space_to_depth, bool):
+            raise ConfigError(f"network.space_to_depth={self.space_to_depth!r}: expected true or false")
+        if self.space_to_depth and self.input_scale == 1:
+            raise ConfigError("network.space_to_depth=true: there are no blocks to read as channels at "
+                              "network.input_scale=1")
         if self.classes is not None and (not isinstance(self.classes, int) or self.classes < 2):
             raise ConfigError(f"network.classes={self.classes!r}: needs background and at least one class")
         if len(self.stage_blocks) != len(self.stage_widths):
@@ -98,13 +120,19 @@ class PerceptionNetworkConfig:
 
     @property
     def downsampling(self) -> int:
-        """Output sides (the input's divided by `input_scale`) must be multiples of this."""
+        """The camera's sides (the input's divided by `input_scale`) must be multiples of this."""
         return 2 ** len(self.stage_widths)
 
     @property
     def rgb_modality(self) -> str:
         """The simulator modality whose image the network reads."""
         return "rgb" if self.input_scale == 1 else "rgb_hires"
+
+    @property
+    def label_rgb_key(self) -> str:
+        """The image the network reads in a dataset whose labels are at the outputs' size: its
+        `rgb`, or its `rgb_hires` where the image is finer than the outputs."""
+        return "rgb" if self.input_scale == self.output_scale else "rgb_hires"
 
     def to_dict(self) -> dict[str, Any]:
         return {key: list(value) if isinstance(value, tuple) else value for key, value in asdict(self).items()}
@@ -180,14 +208,15 @@ class Decoder(nn.Module):
         widths = (config.stage_widths[-1],) + config.decoder_widths
         skips = config.stage_widths[-2::-1]
         self.ups = nn.ModuleList(UpProjection(widths[i], skips[i], widths[i + 1]) for i in range(len(skips)))
-        self.head = FullResolutionHead(widths[-1], config.stem_width, outputs, head_blocks)
+        self.sub_pixels = config.output_scale
+        self.head = FullResolutionHead(widths[-1], config.stem_width, outputs * self.sub_pixels ** 2, head_blocks)
 
     def forward(self, features: list[torch.Tensor]) -> torch.Tensor:
         """`features`: the stem's, then each stage's, finest first."""
         x = features[-1]
         for up, skip in zip(self.ups, features[-2:0:-1], strict=True):
             x = up(x, skip)
-        return self.head(x, features[0])
+        return F.pixel_shuffle(self.head(x, features[0]), self.sub_pixels)
 
 
 def floor_inverse_depth(horizons: torch.Tensor, intrinsics: Intrinsics, height: int, width: int) -> torch.Tensor:
@@ -206,9 +235,10 @@ def floor_inverse_depth(horizons: torch.Tensor, intrinsics: Intrinsics, height: 
 
 class PerceptionNetwork(nn.Module):
     """RGB (N, 3, sH, sW) in 0..1 and `floor_inverse_depth` (N, 1, sH, sW), s the config's
-    `input_scale`, to `class_logits` (N, C, H, W), `centre` (N, 1, H, W) heatmap, `offsets`
-    (N, 2, H, W) in pixels (row, column) to the pixel's instance centre, and `log_depth`
-    (N, 1, H, W), natural log of z-depth in metres."""
+    `input_scale` and (H, W) the camera's size, to `class_logits` (N, C, oH, oW), `centre`
+    (N, 1, oH, oW) heatmap, `offsets` (N, 2, oH, oW) in output pixels (row, column) to the
+    pixel's instance centre, and `log_depth` (N, 1, oH, oW), natural log of z-depth in
+    metres; o is the config's `output_scale`."""
 
     def __init__(self, config: PerceptionNetworkConfig):
         super().__init__()
@@ -216,10 +246,16 @@ class PerceptionNetwork(nn.Module):
             raise ConfigError("network.classes is unset: a network needs its number of classes")
         self.config = config
         # One 3x3 convolution at the input's resolution, then one strided 3x3 per halving
-        # down to the outputs' (none at input_scale 1: the stem of the first weights).
+        # down to the camera's (none at input_scale 1: the stem of the first weights); or, with
+        # space_to_depth, the image's blocks as channels and one 3x3 convolution at the camera's.
         halvings = config.input_scale.bit_length() - 1
-        self.stem = nn.Sequential(_conv_bn(4, config.stem_width, 3), nn.ReLU(), *(
-            layer for _ in range(halvings) for layer in (_conv_bn(config.stem_width, config.stem_width, 3, 2), nn.ReLU())))
+        if config.space_to_depth:
+            self.stem = nn.Sequential(nn.PixelUnshuffle(config.input_scale),
+                                      _conv_bn(4 * config.input_scale ** 2, config.stem_width, 3), nn.ReLU())
+        else:
+            self.stem = nn.Sequential(_conv_bn(4, config.stem_width, 3), nn.ReLU(), *(
+                layer for _ in range(halvings)
+                for layer in (_conv_bn(config.stem_width, config.stem_width, 3, 2), nn.ReLU())))
         stages, width = [], config.stem_width
         for stage_width, blocks in zip(config.stage_widths, config.stage_blocks, strict=True):
             stages.append(nn.Sequential(ResidualBlock(width, stage_width, stride=2),

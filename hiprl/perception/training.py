@@ -238,7 +238,7 @@ class TrainingFrames(Dataset):
     def __init__(self, frames: Dataset, augmentation: AugmentationConfig, centre_sigma: float, seed: int,
                  rgb_key: str = "rgb"):
         self.frames, self.augmentation, self.centre_sigma, self.seed = frames, augmentation, centre_sigma, seed
-        self.rgb_key = rgb_key  # the image the network reads: "rgb", or "rgb_hires" (network.input_scale > 1)
+        self.rgb_key = rgb_key  # the image the network reads: "rgb", or "rgb_hires" (network.label_rgb_key)
 
     def __len__(self) -> int:
         return len(self.frames)
@@ -259,7 +259,7 @@ class TrainingFrames(Dataset):
 def predict(network: PerceptionNetwork, batch: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
     """The network's outputs for a batch of frames taken by the simulator's camera (its
     intrinsics at the size of the image the network reads, their horizons from the pose)."""
-    rgb = batch[network.config.rgb_modality]
+    rgb = batch[network.config.label_rgb_key]
     height, width = rgb.shape[-2:]
     floor = floor_inverse_depth(batch["pose"][:, 3], intrinsics(width, height), height, width)
     return network(rgb, floor)
@@ -376,20 +376,24 @@ def train_perception(config: PerceptionTrainingConfig, train_frames: Dataset, va
     if len(train_frames) == 0 or len(val_frames) == 0:
         raise ConfigError(f"the dataset has {len(train_frames)} training and {len(val_frames)} validation frames: "
                           f"both splits need frames; make one with `{DATASET_COMMAND}`")
-    image_size = list(train_frames[0]["rgb"].shape[-2:])
-    if any(side % config.network.downsampling for side in image_size):
-        raise ConfigError(f"{image_size[0]}x{image_size[1]} frames: the network needs sides that are multiples of "
-                          f"{config.network.downsampling} (2 ** its {len(config.network.stage_widths)} stages)")
-    scale, rgb_key = config.network.input_scale, config.network.rgb_modality
+    # The frames' labels are at the outputs' size, output_scale times the camera's (the size the
+    # weights are for): finer outputs train on a dataset rendered at that size.
+    label_size, output_scale = list(train_frames[0]["rgb"].shape[-2:]), config.network.output_scale
+    image_size = [side // output_scale for side in label_size]
+    if any(side % (config.network.downsampling * output_scale) for side in label_size):
+        raise ConfigError(f"{label_size[0]}x{label_size[1]} frames: the network needs sides that are multiples of "
+                          f"{config.network.downsampling * output_scale} (2 ** its {len(config.network.stage_widths)} "
+                          f"stages, times network.output_scale={output_scale})")
+    scale, rgb_key = config.network.input_scale // output_scale, config.network.label_rgb_key
     if scale > 1:  # the finer image must be there, at the scale the network reads
-        wanted = [side * scale for side in image_size]
+        wanted = [side * scale for side in label_size]
         for split, frames in (("train", train_frames), ("val", val_frames)):
             held = list(frames[0][rgb_key].shape[-2:]) if rgb_key in frames[0] else None
             if held != wanted:
                 what = f"{held[0]}x{held[1]} {rgb_key} images" if held else f"no {rgb_key} images"
-                raise ConfigError(f"network.input_scale={scale} reads {wanted[0]}x{wanted[1]} {rgb_key} images of "
-                                  f"{image_size[0]}x{image_size[1]} frames; the dataset's {split} split holds "
-                                  f"{what}: make one with `{DATASET_COMMAND} mode.hires_rgb=true "
+                raise ConfigError(f"network.input_scale={config.network.input_scale} reads {wanted[0]}x{wanted[1]} "
+                                  f"{rgb_key} images of {label_size[0]}x{label_size[1]} frames; the dataset's {split} "
+                                  f"split holds {what}: make one with `{DATASET_COMMAND} mode.hires_rgb=true "
                                   f"simulator.hires_scale={scale}`")
     torch.set_num_threads(config.threads)
     torch.manual_seed(config.seed)

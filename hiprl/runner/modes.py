@@ -86,10 +86,12 @@ def dataset_mode(cfg: DictConfig, *, out: str, frames_per_room: int | None, val_
 def perception_train_mode(cfg: DictConfig, dataset: str, settings: str = "default",
                           training: dict | None = None) -> dict:
     """`mode=perception_train`: trains the perception network on `dataset` (frames of the
-    simulator's size, which the weights are then for; its classes, those of the dataset's
-    manifest) into the Hydra output directory, resuming there when it holds a checkpoint."""
+    simulator's size, which the weights are then for, times the network's `output_scale`; its
+    classes, those of the dataset's manifest) into the Hydra output directory, resuming there
+    when it holds a checkpoint."""
     config = load_training_config(settings, OmegaConf.to_container(OmegaConf.create(training or {})))
-    train_frames, val_frames = dataset_splits(dataset, [cfg.simulator.height, cfg.simulator.width])
+    scale = config.network.output_scale
+    train_frames, val_frames = dataset_splits(dataset, [cfg.simulator.height * scale, cfg.simulator.width * scale])
     classes = train_frames.manifest.classes
     config.for_classes(classes)  # a dataset of other classes than the settings' fails before the logger starts
     hydra_config = HydraConfig.get()

@@ -107,7 +107,7 @@ def test_weights_for_finer_images_ask_for_rgb_hires_alone_and_detect_from_it(hir
     assert detector.depth(observation, intrinsics(32)).shape == (32, 32)
     # colours are read from the fine image's blocks, the camera's size: each block here is one pixel
     rgb = rgb_of(frame)
-    assert np.array_equal(detector._camera_rgb(observation), rgb)
+    assert np.array_equal(detector._rgb_at_outputs(observation), rgb)
     with pytest.raises(CheckpointError, match="reads rgb_hires at 2x the camera's size, the simulator renders it "
                                               "at 4x: set simulator.hires_scale=2"):
         LearnedDetector(checkpoint=str(hires_weights), image_size=[32, 32], hires_scale=4)
@@ -189,6 +189,50 @@ def test_boxes_land_where_the_depth_puts_them(weights):
         np.testing.assert_allclose(mine.box.min, true.box.min, atol=1e-5)
         np.testing.assert_allclose(mine.box.max, true.box.max, atol=1e-5)
     np.testing.assert_allclose(detector.depth(observation, intrinsics(32)), observation.depth, rtol=1e-6)
+
+
+@pytest.fixture(scope="module")
+def finer_weights(tmp_path_factory):
+    """A tiny network that reads rgb_hires and predicts masks and depth at its size, twice the
+    camera's, fitted to synthetic frames rendered at that size."""
+    network = dataclasses.replace(TINY_NETWORK, input_scale=2, output_scale=2, space_to_depth=True)
+    config = PerceptionTrainingConfig(epochs=30, batch_size=4, learning_rate=5e-3, final_learning_rate=5e-4,
+                                      warmup_steps=0, checkpoint_every=1000, log_every=1000, threads=1,
+                                      progress=False, network=network, centre_sigma=4.0)
+    run = tmp_path_factory.mktemp("perception_finer")
+    return train_perception(config, synthetic_frames(8, size=64), synthetic_frames(2, size=64, seed=1), run).weights
+
+
+def test_weights_with_finer_outputs_detect_from_rgb_hires_and_give_the_camera_its_depth(finer_weights):
+    detector = LearnedDetector(checkpoint=str(finer_weights), image_size=[32, 32], hires_scale=2, min_score=0.05)
+    assert detector.modalities == ("rgb_hires",) and detector.output_size == (64, 64)
+    observation = HiresAndPoseOnly(rgb_of(synthetic_frames(1, size=64, seed=5)[0]), POSE)
+    detections = detector.detect(observation, intrinsics(32))
+    assert {d.object_class for d in detections} >= {"Cabinet"}
+    assert all(d.pixels >= 4 * 4 for d in detections)  # min_pixels is in the camera's pixels
+    assert detector.depth(observation, intrinsics(32)).shape == (32, 32)
+
+
+def test_finer_outputs_lift_masks_at_their_size_where_the_depth_puts_them(finer_weights):
+    """Perfect outputs at twice the camera's size give the GT detector's boxes at that size, and
+    the camera's depth is their depth averaged over each camera pixel's block."""
+    scene = {"CounterTop|+00.00|+00.90|+02.00": ((-1.0, 0.0, 1.7), (1.0, 0.9, 2.3)),
+             "Cabinet|-00.50|+00.40|+01.60": ((-0.9, 0.0, 1.6), (-0.1, 0.8, 1.7)),
+             "Mug|1": ((0.1, 0.9, 1.85), (0.4, 1.2, 2.1))}
+    fine = render(scene, POSE, size=64)
+    fine.rgb_hires = np.zeros((64, 64, 3), dtype=np.uint8)
+    detector = LearnedDetector(checkpoint=str(finer_weights), image_size=[32, 32], min_score=0.0)
+    detector.network = PerfectNetwork(fine)
+    learned = sorted(detector.detect(fine, intrinsics(32)), key=lambda d: (d.object_class, d.box.min))
+    truth = sorted(GroundTruthDetector(min_pixels=16).detect(fine, intrinsics(64)),
+                   key=lambda d: (d.object_class, d.box.min))
+    assert [d.object_class for d in truth] == ["Cabinet", "Mug", "TableTop"]
+    assert [(d.object_class, d.pixels) for d in learned] == [(d.object_class, d.pixels) for d in truth]
+    for mine, true in zip(learned, truth, strict=True):
+        np.testing.assert_allclose(mine.box.min, true.box.min, atol=1e-5)
+        np.testing.assert_allclose(mine.box.max, true.box.max, atol=1e-5)
+    blocks = fine.depth.reshape(32, 2, 32, 2).mean(axis=(1, 3))
+    np.testing.assert_allclose(detector.depth(fine, intrinsics(32)), blocks, rtol=1e-6)
 
 
 def _write(path, contents):

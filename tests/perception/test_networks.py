@@ -64,6 +64,54 @@ def test_a_network_for_finer_images_predicts_at_the_outputs_size(scale):
     assert set(PerceptionNetwork(TINY).state_dict()) < set(network.state_dict())
 
 
+@pytest.mark.parametrize(("input_scale", "output_scale", "space_to_depth"),
+                         [(2, 2, False), (2, 2, True), (4, 2, True), (4, 4, True), (2, 1, True)])
+def test_a_network_with_finer_outputs_predicts_at_their_size(input_scale, output_scale, space_to_depth):
+    config = dataclasses.replace(TINY, input_scale=input_scale, output_scale=output_scale,
+                                 space_to_depth=space_to_depth)
+    assert config.rgb_modality == "rgb_hires"
+    assert config.label_rgb_key == ("rgb" if input_scale == output_scale else "rgb_hires")
+    network = PerceptionNetwork(config).eval()
+    with torch.inference_mode():
+        outputs = network(torch.rand(2, 3, 16 * input_scale, 24 * input_scale),
+                          torch.rand(2, 1, 16 * input_scale, 24 * input_scale))
+    size = (16 * output_scale, 24 * output_scale)
+    assert {name: tuple(value.shape[-2:]) for name, value in outputs.items()} == dict.fromkeys(outputs, size)
+    # a sub-pixel for each finer output pixel: the heads' last layers are output_scale ** 2 times as wide
+    assert network.segmentation.head.out.out_channels == (21 + 3) * output_scale ** 2
+    assert network.depth.head.out.out_channels == output_scale ** 2
+
+
+def test_sub_pixels_land_where_they_belong():
+    """The head's channel k of an output is sub-pixel (k // o, k % o) of each camera pixel."""
+    config = dataclasses.replace(TINY, input_scale=2, output_scale=2, space_to_depth=True)
+    network = PerceptionNetwork(config).eval()
+    with torch.no_grad():
+        network.depth.head.out.bias.copy_(torch.log(torch.tensor([1.0, 2.0, 3.0, 4.0])))
+    with torch.inference_mode():
+        depth = network(torch.rand(1, 3, 32, 32), torch.rand(1, 1, 32, 32))["log_depth"].exp()[0, 0]
+    torch.testing.assert_close(depth[:2, :2], torch.tensor([[1.0, 2.0], [3.0, 4.0]]))
+    torch.testing.assert_close(depth[10:12, 6:8], torch.tensor([[1.0, 2.0], [3.0, 4.0]]))
+
+
+def test_fusion_keeps_the_outputs_of_a_network_with_finer_outputs():
+    config = dataclasses.replace(TINY, input_scale=2, output_scale=2, space_to_depth=True)
+    torch.manual_seed(4)
+    network = PerceptionNetwork(config)
+    for module in network.modules():
+        if isinstance(module, torch.nn.BatchNorm2d):
+            module.running_mean.uniform_(-0.5, 0.5)
+            module.running_var.uniform_(0.5, 2.0)
+    network.eval()
+    image, floor = torch.rand(1, 3, 64, 64), floor_inverse_depth(torch.tensor([30.0]), intrinsics(64), 64, 64)
+    with torch.inference_mode():
+        outputs = network(image, floor)
+        fused = fused_for_inference(network)(image.contiguous(memory_format=torch.channels_last),
+                                             floor.contiguous(memory_format=torch.channels_last))
+    for name in outputs:
+        torch.testing.assert_close(fused[name], outputs[name], atol=1e-4, rtol=1e-4)
+
+
 def test_the_default_network_is_small_and_starts_at_a_typical_depth():
     network = PerceptionNetwork(PerceptionNetworkConfig()).eval()
     assert sum(p.numel() for p in network.parameters()) < 1_500_000  # under 6 MB of float32
@@ -157,6 +205,12 @@ def test_inference_is_deterministic_and_fusion_keeps_the_outputs(head_blocks):
     ({"segmentation_head_blocks": -1}, "network.segmentation_head_blocks=-1: expected a whole number"),
     ({"input_scale": 3}, "network.input_scale=3: expected a power of two"),
     ({"input_scale": 0}, "network.input_scale=0: expected a power of two"),
+    ({"input_scale": 2, "output_scale": 3}, "network.output_scale=3: expected a power of two"),
+    ({"space_to_depth": True}, ("network.space_to_depth=true: there are no blocks to read as channels at "
+                                "network.input_scale=1")),
+    ({"input_scale": 2, "space_to_depth": 1}, "network.space_to_depth=1: expected true or false"),
+    ({"input_scale": 2, "output_scale": 4}, ("network.output_scale=4: outputs cannot be finer than the image read "
+                                             "\\(network.input_scale=2\\)")),
 ])
 def test_bad_network_configs_fail_in_one_line(values, message):
     with pytest.raises(ConfigError, match=message) as error:

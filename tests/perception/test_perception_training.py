@@ -175,6 +175,17 @@ def test_a_network_for_finer_images_refuses_frames_without_them_in_one_line(tmp_
         train_perception(config, with_hires(synthetic_frames(2)), with_hires(synthetic_frames(1), scale=1), tmp_path)
 
 
+def test_a_network_with_finer_outputs_trains_on_frames_at_their_size_for_the_camera_they_halve(tmp_path):
+    """Frames rendered at twice the camera's size are its labels; the weights are for the camera."""
+    config = tiny_config(network=dataclasses.replace(TINY_NETWORK, input_scale=2, output_scale=2, space_to_depth=True))
+    result = train_perception(config, synthetic_frames(4, size=64), synthetic_frames(2, size=64, seed=1), tmp_path)
+    network, contents = load_perception_weights(result.weights, image_size=(32, 32))
+    assert network.config.output_scale == 2 and contents["image_size"] == [32, 32]
+    with pytest.raises(ConfigError, match=r"40x40 frames: the network needs sides that are multiples of 16 "
+                                          r"\(2 \*\* its 3 stages, times network.output_scale=2\)"):
+        train_perception(config, synthetic_frames(2, size=40), synthetic_frames(1, size=40), tmp_path / "odd")
+
+
 def test_frames_the_network_cannot_halve_enough_fail_in_one_line(tmp_path):
     with pytest.raises(ConfigError, match="30x30 frames: the network needs sides that are multiples of 8"):
         train_perception(tiny_config(), synthetic_frames(2, size=30), synthetic_frames(1, size=30), tmp_path)
