@@ -12,7 +12,10 @@ scale fitted; inference as the detector runs it (one frame, one thread, the fold
 
 The classes are the dataset's (its manifest says which vocabulary: IQUAD's kitchens, or EQA's
 houses from `python -m hiprl mode=dataset simulator=house`), and the weights the ones shipped
-for them unless --checkpoint names others. The detector's
+for them unless --checkpoint names others. Masks and depth are scored at the dataset's size:
+weights that predict finer than it (`network.output_scale`) have each block of their masks
+taken by majority and their depth averaged, so that they are scored on the same frames and
+labels as weights that predict at the camera's size. The detector's
 thresholds (min_score and the rest) are not applied to the masks scored here: AP ranks
 every instance by its score, as COCO's evaluation does.
 """
@@ -78,10 +81,34 @@ def rgb_of(frame: dict, modality: str = "rgb") -> np.ndarray:
     return (frame[modality].permute(1, 2, 0).numpy() * 255).round().astype(np.uint8)
 
 
-def dataset_image(detector: LearnedDetector) -> str:
-    """Which image of a dataset whose labels are at the detector's `output_size` its network
-    reads: `rgb`, or `rgb_hires` where it reads a finer image than it outputs."""
-    return detector.network.config.label_rgb_key
+def dataset_image(detector: LearnedDetector, label_size: tuple[int, int] | None = None) -> str:
+    """Which image of a dataset whose labels are `label_size` (default: the detector's
+    `output_size`) its network reads: `rgb` where that is the image it reads, else `rgb_hires`."""
+    label_size = detector.output_size if label_size is None else label_size
+    read = detector.image_size[0] * detector.input_scale
+    return "rgb" if label_size[0] == read else "rgb_hires"
+
+
+def label_size_of(detector: LearnedDetector, dataset: str) -> tuple[int, int]:
+    """The size of a dataset's labels, which must be the detector's camera size times a power of
+    two up to its `output_scale` (the sizes its outputs can be brought down to)."""
+    size = tuple(open_dataset(dataset).image_size)
+    fits = [tuple(side * 2 ** k for side in detector.image_size)
+            for k in range(detector.output_scale.bit_length())]
+    if size not in fits:
+        raise SystemExit(f"{dataset} holds {size[0]}x{size[1]} frames; these weights predict at "
+                         f"{'x'.join(map(str, detector.output_size))} for a "
+                         f"{'x'.join(map(str, detector.image_size))} camera and can be scored at "
+                         f"{', '.join('x'.join(map(str, f)) for f in fits)}")
+    return size
+
+
+def _coarser(mask: np.ndarray, factor: int) -> np.ndarray:
+    """A mask at 1/factor of its size: each block's majority (half or more of its pixels)."""
+    if factor == 1:
+        return mask
+    height, width = mask.shape[0] // factor, mask.shape[1] // factor
+    return mask.reshape(height, factor, width, factor).mean(axis=(1, 3)) >= 0.5
 
 
 def categories(vocabulary: Vocabulary) -> list[dict]:
@@ -89,16 +116,20 @@ def categories(vocabulary: Vocabulary) -> list[dict]:
 
 
 def predict_split(detector: LearnedDetector, frames: FrameDataset, limit: int | None):
-    """COCO ground truth and results for a split, and the depth errors' sums."""
+    """COCO ground truth and results for a split, and the depth errors' sums, at the frames' size."""
     height, width = detector.image_size
     camera = intrinsics(width, height)
-    height, width = detector.output_size  # what the masks and the frames' labels are
+    height, width = frames.manifest.image_size
+    factor = detector.output_size[0] // height  # the outputs are this many times the labels' size
+    image = dataset_image(detector, (height, width))
     images, annotations, results = [], [], []
     depth_sums = {"abs_rel": 0.0, "squared": 0.0, "delta1": 0, "pixels": 0}
     count = len(frames) if limit is None else min(limit, len(frames))
     for index in range(count):
         frame = frames[index]
-        instances, depth = detector.predict(rgb_of(frame, dataset_image(detector)), float(frame["pose"][3]), camera)
+        instances, depth = detector.predict(rgb_of(frame, image), float(frame["pose"][3]), camera)
+        if factor > 1:
+            depth = depth.reshape(height, factor, width, factor).mean(axis=(1, 3))
         images.append({"id": index, "height": height, "width": width})
         classes, labels = frame["classes"].numpy(), frame["instances"].numpy()
         for label in np.unique(labels[labels > 0]):
@@ -111,8 +142,10 @@ def predict_split(detector: LearnedDetector, frames: FrameDataset, limit: int | 
                                 "segmentation": encoded, "area": float(mask.sum()), "iscrowd": 0,
                                 "bbox": list(coco_mask.toBbox(encoded))})
         for instance in instances:
-            results.append({"image_id": index, "category_id": int(instance.object_class),
-                            "segmentation": _rle(instance.mask), "score": float(instance.score)})
+            mask = _coarser(instance.mask, factor)
+            if mask.any():
+                results.append({"image_id": index, "category_id": int(instance.object_class),
+                                "segmentation": _rle(mask), "score": float(instance.score)})
         truth = frame["depth"][0].numpy()
         valid = np.isfinite(truth) & (truth > 0)
         predicted, true = depth[valid].astype(np.float64), truth[valid].astype(np.float64)
@@ -174,13 +207,14 @@ def inference_ms(detector: LearnedDetector, frames: FrameDataset, repeats: int) 
     try:
         height, width = detector.image_size
         camera = intrinsics(width, height)
+        image = dataset_image(detector, tuple(frames.manifest.image_size))
         frame = frames[0]
         for _ in range(10):
-            detector.predict(rgb_of(frame, dataset_image(detector)), float(frame["pose"][3]), camera)
+            detector.predict(rgb_of(frame, image), float(frame["pose"][3]), camera)
         times = []
         for index in range(repeats):
             frame = frames[index % len(frames)]
-            rgb = rgb_of(frame, dataset_image(detector))
+            rgb = rgb_of(frame, image)
             start = time.perf_counter()
             detector.predict(rgb, float(frame["pose"][3]), camera)
             times.append((time.perf_counter() - start) * 1000)
@@ -204,7 +238,8 @@ def markdown(report: dict) -> str:
     reads = f" (the network reads rgb_hires at {'x'.join(map(str, report['input_size']))})" \
         if "input_size" in report else ""
     if "output_size" in report:
-        reads += f", masks and depth scored at {'x'.join(map(str, report['output_size']))}"
+        reads += (f", predicting at {'x'.join(map(str, report['output_size']))} and scored at "
+                  f"{'x'.join(map(str, report['scored_size']))}")
     lines = [f"Weights `{report['checkpoint']}`, {'x'.join(map(str, report['image_size']))} images{reads}; "
              f"unseen: {test['frames']} frames, {test['instances']} instances; seen: {val['frames']} frames, "
              f"{val['instances']} instances.", "",
@@ -256,10 +291,11 @@ def main() -> None:
         report["vocabulary"] = vocabulary.name
     if detector.input_scale > 1:  # and so do reports of networks that read the camera's image
         report["input_size"] = [side * detector.input_scale for side in detector.image_size]
+    label_size = label_size_of(detector, args.dataset)
     if detector.output_scale > 1:  # or predict at its size
-        report["output_size"] = list(detector.output_size)
+        report["output_size"], report["scored_size"] = list(detector.output_size), list(label_size)
     for split, rooms in SCORING[vocabulary.name].splits.items():
-        frames = FrameDataset(args.dataset, split, detector.output_size)
+        frames = FrameDataset(args.dataset, split, label_size)
         truth, results, depth = predict_split(detector, frames, args.frames)
         pixels = max(depth["pixels"], 1)
         report["splits"][split] = {
@@ -269,7 +305,7 @@ def main() -> None:
                       "delta1": depth["delta1"] / pixels}}
         print(f"{split}: {json.dumps(report['splits'][split]['masks']['all'])} depth "
               f"{json.dumps(report['splits'][split]['depth'])}", flush=True)
-    report["inference"] = inference_ms(detector, FrameDataset(args.dataset, "test", detector.output_size),
+    report["inference"] = inference_ms(detector, FrameDataset(args.dataset, "test", label_size),
                                        args.timing_frames)
     print(f"inference: {json.dumps(report['inference'])}")
     if args.out:
