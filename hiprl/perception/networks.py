@@ -67,10 +67,10 @@ class PerceptionNetworkConfig:
     # outputs: they see the one-pixel seams between touching doors that the half-resolution
     # decoder blurs (0: the head is 1x1 convolutions only).
     segmentation_head_blocks: int = 0
-    # The RGB image is this many times the outputs' size (a power of two): the stem reads it at
-    # its own resolution and strided convolutions bring it to the outputs', so thin objects and
+    # The RGB image is this many times the camera's size (a power of two): the stem reads it at
+    # its own resolution and strided convolutions bring it to the camera's, so thin objects and
     # door seams that the camera's image blurs away still reach the network (the simulator's
-    # `rgb_hires`). 1: the image is the outputs' size.
+    # `rgb_hires`). 1: the image is the camera's.
     input_scale: int = 1
     # With input_scale > 1: the stem reads each input_scale x input_scale block of the image as
     # channels of one camera-sized image (a pixel unshuffle) and runs its one 3x3 convolution
