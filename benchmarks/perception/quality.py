@@ -40,7 +40,7 @@ from pycocotools.cocoeval import COCOeval
 from hiprl.ontology import DOORWAY, EQA, IQUAD, Vocabulary
 from hiprl.perception.dataset import FrameDataset, open_dataset
 from hiprl.perception.labels import label_classes, vocabulary_of_labels
-from hiprl.perception.learned import LearnedDetector, shipped_weights
+from hiprl.perception.learned import LearnedDetector, block_mean, shipped_weights
 from hiprl.sim.render import intrinsics
 
 
@@ -105,10 +105,7 @@ def label_size_of(detector: LearnedDetector, dataset: str) -> tuple[int, int]:
 
 def _coarser(mask: np.ndarray, factor: int) -> np.ndarray:
     """A mask at 1/factor of its size: each block's majority (half or more of its pixels)."""
-    if factor == 1:
-        return mask
-    height, width = mask.shape[0] // factor, mask.shape[1] // factor
-    return mask.reshape(height, factor, width, factor).mean(axis=(1, 3)) >= 0.5
+    return mask if factor == 1 else block_mean(mask, factor) >= 0.5
 
 
 def categories(vocabulary: Vocabulary) -> list[dict]:
@@ -129,7 +126,7 @@ def predict_split(detector: LearnedDetector, frames: FrameDataset, limit: int | 
         frame = frames[index]
         instances, depth = detector.predict(rgb_of(frame, image), float(frame["pose"][3]), camera)
         if factor > 1:
-            depth = depth.reshape(height, factor, width, factor).mean(axis=(1, 3))
+            depth = block_mean(depth, factor)
         images.append({"id": index, "height": height, "width": width})
         classes, labels = frame["classes"].numpy(), frame["instances"].numpy()
         for label in np.unique(labels[labels > 0]):

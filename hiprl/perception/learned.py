@@ -241,7 +241,7 @@ class LearnedDetector:
             return getattr(observation, self.rgb_modality)
         if self.output_scale == 1 and observation.rgb is not None:
             return observation.rgb
-        return _block_mean(observation.rgb_hires, self.input_scale // self.output_scale).round().astype(np.uint8)
+        return block_mean(observation.rgb_hires, self.input_scale // self.output_scale).round().astype(np.uint8)
 
     def detect(self, observation: Observation, intrinsics: Intrinsics) -> list[Detection]:
         instances, depth = self._predicted(observation, intrinsics)
@@ -273,10 +273,10 @@ class LearnedDetector:
         """The predicted (H, W) float32 z-depth in metres of the observation's view, at the
         camera's size (finer outputs averaged over each camera pixel's block)."""
         depth = self._predicted(observation, intrinsics)[1]
-        return depth if self.output_scale == 1 else _block_mean(depth, self.output_scale)
+        return depth if self.output_scale == 1 else block_mean(depth, self.output_scale)
 
 
-def _block_mean(image: np.ndarray, scale: int) -> np.ndarray:
+def block_mean(image: np.ndarray, scale: int) -> np.ndarray:
     """(H, W, ...) float32 means over `scale` x `scale` blocks of an (sH, sW, ...) image."""
     height, width = image.shape[0] // scale, image.shape[1] // scale
     blocks = image.reshape(height, scale, width, scale, *image.shape[2:]).astype(np.float32)
