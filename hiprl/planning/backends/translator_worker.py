@@ -81,7 +81,8 @@ def translate(request: dict) -> dict:
 
 def _ground_quantified_effects() -> None:
     """Ground `forall (?x) (when (and (p ?x ?y) ...) ...)` effects from the facts that can match
-    `p`, instead of trying every object of ?x's type.
+    `p`, instead of trying every object of ?x's type, and each binding of the effect's other
+    variables once.
 
     The translator instantiates such an effect for every tuple of objects and
     then drops those whose condition names a fact that is neither true
@@ -92,44 +93,56 @@ def _ground_quantified_effects() -> None:
     location, not for all of them (half the translation time at 80
     receptacles). Bindings are tried in the translator's own order, so its
     output does not change.
+
+    What an effect grounds to depends only on the objects bound to the variables
+    it names besides its own parameters: GotoLocation's on its destination, not
+    on where the walk starts. So its instances are kept per binding of those for
+    the rest of the translation and copied into every action that shares it,
+    in the order the translator would have made them: a kitchen's L^2 walks
+    ground that effect L times instead of L^2.
     """
     from fast_downward.translate.pddl import conditions, effects
 
     original = effects.Effect.instantiate
-    index: dict = {"key": None}
-    # Per effect of the parsed task (kept with it, so that its id stays its own).
-    binder_cache: dict[int, tuple] = {}
+    # The current translation's indexes. It holds that translation's fact sets, so that the
+    # next translation's sets, compared by identity, cannot reuse their addresses.
+    index: dict = {"init": None, "fluent": None}
 
-    def facts_of(init_facts, fluent_facts) -> tuple[dict, dict]:
-        key = (id(init_facts), id(fluent_facts))
-        if index["key"] != key:  # a new translation
-            binder_cache.clear()
+    def translation_index(init_facts, fluent_facts) -> dict:
+        if index["init"] is not init_facts or index["fluent"] is not fluent_facts:  # a new translation
             by_predicate: dict[str, set] = {}
             for facts in (init_facts, fluent_facts):
                 for atom in facts:
                     if isinstance(atom, conditions.Atom):
                         by_predicate.setdefault(atom.predicate, set()).add(atom.args)
-            index.update(key=key, facts=by_predicate, matches={})
-        return index["facts"], index["matches"]
+            index.update(init=init_facts, fluent=fluent_facts, facts=by_predicate, matches={}, effects={},
+                         positions={}, instances={})
+        return index
 
-    def binders_of(effect) -> tuple[list[str], list]:
-        """The effect's parameter names and the atoms of its condition that bind them all."""
-        if id(effect) not in binder_cache:
+    def analysis_of(effect, current: dict) -> tuple[list[str], list, tuple[str, ...]]:
+        """The effect's parameter names, the atoms of its condition that bind them all, and the
+        other variables it reads (kept with the effect, so that its id stays its own)."""
+        if id(effect) not in current["effects"]:
             names = [parameter.name for parameter in effect.parameters]
             condition = effect.condition
             parts = condition.parts if isinstance(condition, conditions.Conjunction) else [condition]
-            binder_cache[id(effect)] = (effect, names, [
-                part for part in parts if isinstance(part, conditions.Atom) and set(names) <= set(part.args)
-            ])
-        return binder_cache[id(effect)][1:]
+            binders = [part for part in parts if isinstance(part, conditions.Atom) and set(names) <= set(part.args)]
+            reads = (condition.free_variables() | effect.literal.free_variables()) - set(names)
+            current["effects"][id(effect)] = (effect, names, binders, tuple(sorted(reads)))
+        return current["effects"][id(effect)][1:]
 
-    def instantiate(self, var_mapping, init_facts, fluent_facts, objects_by_type, result):
-        if not self.parameters:  # most effects: nothing quantified
-            return original(self, var_mapping, init_facts, fluent_facts, objects_by_type, result)
-        names, binders = binders_of(self)
+    def positions_of(type_names: tuple[str, ...], objects_by_type, current: dict) -> list[dict]:
+        if type_names not in current["positions"]:
+            current["positions"][type_names] = [
+                {obj: i for i, obj in enumerate(objects_by_type.get(name, []))} for name in type_names
+            ]
+        return current["positions"][type_names]
+
+    def ground(effect, names, binders, var_mapping, init_facts, fluent_facts, objects_by_type, current, result):
+        """Append the effect's instances under `var_mapping` to `result`, as the translator would."""
         if not binders:
-            return original(self, var_mapping, init_facts, fluent_facts, objects_by_type, result)
-        facts, matches = facts_of(init_facts, fluent_facts)
+            return original(effect, var_mapping, init_facts, fluent_facts, objects_by_type, result)
+        facts, matches = current["facts"], current["matches"]
 
         def candidates(atom):
             bound = tuple(
@@ -145,9 +158,7 @@ def _ground_quantified_effects() -> None:
             return matches[key]
 
         atom = min(binders, key=lambda binder: len(candidates(binder)))
-        position = [
-            {obj: i for i, obj in enumerate(objects_by_type.get(p.type_name, []))} for p in self.parameters
-        ]
+        position = positions_of(tuple(p.type_name for p in effect.parameters), objects_by_type, current)
         bindings = set()
         for args in candidates(atom):
             binding: dict[str, str] = {}
@@ -166,7 +177,21 @@ def _ground_quantified_effects() -> None:
         mapping = var_mapping.copy()
         for objects in ordered:
             mapping.update(zip(names, objects))
-            self._instantiate(mapping, init_facts, fluent_facts, result)
+            effect._instantiate(mapping, init_facts, fluent_facts, result)
+
+    def instantiate(self, var_mapping, init_facts, fluent_facts, objects_by_type, result):
+        if not self.parameters:  # most effects: nothing quantified
+            return original(self, var_mapping, init_facts, fluent_facts, objects_by_type, result)
+        current = translation_index(init_facts, fluent_facts)
+        names, binders, reads = analysis_of(self, current)
+        key = (id(self), tuple(var_mapping.get(name, name) for name in reads))
+        instances = current["instances"].get(key)
+        if instances is None:
+            instances = current["instances"][key] = []
+            ground(self, names, binders, var_mapping, init_facts, fluent_facts, objects_by_type, current,
+                   instances)
+        # Each action gets its own condition lists, as when the translator grounds it alone.
+        result.extend((list(condition), literal) for condition, literal in instances)
 
     effects.Effect.instantiate = instantiate
 
