@@ -10,6 +10,7 @@ others (nothing a translation keeps may leak into the next).
 
 from __future__ import annotations
 
+import itertools
 import subprocess
 import sys
 from dataclasses import replace
@@ -42,7 +43,7 @@ ROOMS_DOMAIN = """(define (domain rooms)
 
 def rooms_problem(places: int, items: int) -> str:
     names = [f"p{i}" for i in range(places)]
-    links = " ".join(f"(linked {a} {b}) (linked {b} {a})" for a, b in zip(names, names[1:]))
+    links = " ".join(f"(linked {a} {b}) (linked {b} {a})" for a, b in itertools.pairwise(names))
     held = {f"i{i}": names[(3 * i + 1) % places] for i in range(items)}
     empty = " ".join(f"(empty {p})" for p in names if p not in held.values())
     contents = " ".join(f"(in {item} {place})" for item, place in held.items())
