@@ -1,6 +1,8 @@
 """Translation CPU time: Fast Downward's translator as it comes against the translator worker's grounding.
 
     python benchmarks/planning/translation_cpu.py --out benchmarks/planning/translation_cpu
+    git show REV:hiprl/planning/backends/translator_worker.py > /tmp/worker_before.py
+    python benchmarks/planning/translation_cpu.py --also /tmp/worker_before.py   # a third column
 
 The example kitchens (hiprl.planning.examples.example_state, opening positions shared at about
 0.7 a receptacle, as in AI2-THOR's kitchens; the counting goal for Mug and a VSP task for an apple
@@ -17,6 +19,7 @@ from __future__ import annotations
 import argparse
 import gc
 import hashlib
+import importlib
 import json
 import subprocess
 import sys
@@ -57,20 +60,20 @@ def problems(folder: Path) -> list[dict]:
     return cases
 
 
-def run_arm(arm: str, cases: list[dict], repeats: int) -> list[dict]:
-    """In this process: translate each case (`arm` "as_is" or "worker"), CPU ms and SAS digest."""
-    sys.path.insert(0, str(WORKER.parent))
-    import translator_worker
-
+def run_arm(worker: Path, patched: bool, cases: list[dict], repeats: int) -> list[dict]:
+    """In this process: translate each case with `worker`'s translate(), its grounding patched in or
+    not; CPU ms and SAS digest."""
+    sys.path.insert(0, str(worker.parent))
+    translator_worker = importlib.import_module(worker.stem)
     sys.path.pop(0)
     import fast_downward.translate.main  # noqa: F401  (imports before timing)
 
-    if arm == "worker":
+    if patched:
         translator_worker._ground_quantified_effects()
     gc.freeze()
     rows = []
     for case in cases:
-        sas = Path(case["problem"]).with_suffix(f".{arm}.sas")
+        sas = Path(case["problem"]).with_suffix(f".{worker.stem}.{int(patched)}.sas")
         request = {"domain": case["domain"], "problem": case["problem"], "sas": str(sas), "options": []}
         best = float("inf")
         for attempt in range(repeats + 1):
@@ -89,48 +92,57 @@ def run_arm(arm: str, cases: list[dict], repeats: int) -> list[dict]:
     return rows
 
 
-def markdown(rows: dict[str, list[dict]], repeats: int) -> str:
+def markdown(rows: dict[str, list[dict]], command: str) -> str:
+    arms = list(rows)
     lines = [
         "# Translation CPU: Fast Downward's translator as it comes against the worker's grounding",
         "",
-        (f"`python benchmarks/planning/translation_cpu.py --repeats {repeats}` (best of {repeats}, CPU ms; "
-         f"{len(SEEDS)} seeds x {len(GOALS)} goals a size; every SAS file byte-identical between the two)"),
+        (f"`{command}` (CPU ms, median over {len(SEEDS)} seeds x {len(GOALS)} goals a size, each the best of "
+         "its repeats; every SAS file byte-identical across the columns)"),
         "",
-        "| receptacles / positions | operators (median) | as it comes, median ms | worker, median ms | ratio |",
-        "|---|---|---|---|---|",
+        "| receptacles / positions | operators (median) | " + " | ".join(arms) + " | as it comes / worker |",
+        "|---|---|" + "---|" * len(arms) + "---|",
     ]
     for receptacles, positions in SIZES:
-        plain = [r for r in rows["as_is"] if r["receptacles"] == receptacles]
-        worker = [r for r in rows["worker"] if r["receptacles"] == receptacles]
-        a, b = median(r["cpu_ms"] for r in plain), median(r["cpu_ms"] for r in worker)
-        lines.append(f"| {receptacles} / {positions} | {median(r['operators'] for r in plain):.0f} | {a:.0f} | "
-                     f"{b:.0f} | {a / b:.2f} |")
+        medians = [median(r["cpu_ms"] for r in rows[arm] if r["receptacles"] == receptacles) for arm in arms]
+        operators = median(r["operators"] for r in rows[arms[0]] if r["receptacles"] == receptacles)
+        lines.append(f"| {receptacles} / {positions} | {operators:.0f} | " + " | ".join(f"{m:.0f}" for m in medians)
+                     + f" | {medians[0] / medians[-1]:.2f} |")
     return "\n".join(lines) + "\n"
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--also", type=Path, action="append", default=[],
+                        help="another translator_worker.py (e.g. an earlier revision's) for a column between")
     parser.add_argument("--out", type=Path, default=None, help="path prefix for the .md and .json")
-    parser.add_argument("--arm", choices=("as_is", "worker"), help=argparse.SUPPRESS)  # a child's one arm
+    parser.add_argument("--arm", type=Path, help=argparse.SUPPRESS)  # a child's one worker file
+    parser.add_argument("--patched", action="store_true", help=argparse.SUPPRESS)
     parser.add_argument("--cases", type=Path, help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.arm:
-        print(json.dumps(run_arm(args.arm, json.loads(args.cases.read_text()), args.repeats)))
+        print(json.dumps(run_arm(args.arm, args.patched, json.loads(args.cases.read_text()), args.repeats)))
         return
+    arms = {"as it comes": (WORKER, False), **{p.stem: (p.resolve(), True) for p in args.also},
+            "worker": (WORKER, True)}
     with tempfile.TemporaryDirectory(prefix="hiprl-translation-") as work:
         folder = Path(work)
         cases_file = folder / "cases.json"
         cases_file.write_text(json.dumps(problems(folder)))
         rows = {}
-        for arm in ("as_is", "worker"):  # one process each: the worker's grounding is a global patch
-            child = subprocess.run([sys.executable, __file__, "--arm", arm, "--cases", str(cases_file),
-                                    "--repeats", str(args.repeats)], check=True, capture_output=True, text=True)
-            rows[arm] = json.loads(child.stdout.splitlines()[-1])
-    for plain, worker in zip(rows["as_is"], rows["worker"]):
-        if plain["sha256"] != worker["sha256"]:
-            raise SystemExit(f"{plain['problem']}: the worker's SAS file differs from the translator's")
-    text = markdown(rows, args.repeats)
+        for label, (worker, patched) in arms.items():  # one process each: the grounding is a global patch
+            child = subprocess.run([sys.executable, __file__, "--arm", str(worker), *(["--patched"] if patched else []),
+                                    "--cases", str(cases_file), "--repeats", str(args.repeats)],
+                                   check=True, capture_output=True, text=True)
+            rows[label] = json.loads(child.stdout.splitlines()[-1])
+    for label, arm_rows in rows.items():
+        for plain, other in zip(rows["as it comes"], arm_rows):
+            if plain["sha256"] != other["sha256"]:
+                raise SystemExit(f"{plain['problem']}: {label}'s SAS file differs from the translator's")
+    command = " ".join(["python benchmarks/planning/translation_cpu.py", f"--repeats {args.repeats}",
+                        *(f"--also {p}" for p in args.also)])
+    text = markdown(rows, command)
     print(text)
     if args.out:
         args.out.with_suffix(".md").write_text(text)
