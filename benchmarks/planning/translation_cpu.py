@@ -6,12 +6,13 @@
 
 The example kitchens (hiprl.planning.examples.example_state, opening positions shared at about
 0.7 a receptacle, as in AI2-THOR's kitchens; the counting goal for Mug and a VSP task for an apple
-on a table top), three seeds a size, are each translated in one process by the translator as it
-comes and in another by translator_worker.py's patched grounding. Both processes are warm
-(imports done, each task translated once untimed); the figure is the process's CPU time
-(`time.process_time`), best of `--repeats` translations: less moved by other load than wall
-time, but still moved by it (shared caches), so run it on an idle machine. Every task's
-SAS file must be the same in both, byte for byte: the script stops otherwise.
+on a table top), three seeds a size, are each translated by the translator as it comes and
+with translator_worker.py's patched grounding, in one warm process (imports done, a first
+round untimed), the columns in turn for each task. The figure is the process's CPU time
+(`time.process_time`), best of `--repeats` rounds: less moved by other load than wall time,
+but still moved by it (these machines are shared: their speed drifts over seconds), so run it
+on an idle machine and read the ratios. Every task's SAS file must be the same in every
+column, byte for byte: the script stops otherwise.
 """
 
 from __future__ import annotations
@@ -21,7 +22,6 @@ import gc
 import hashlib
 import importlib
 import json
-import subprocess
 import sys
 import tempfile
 import time
@@ -60,36 +60,63 @@ def problems(folder: Path) -> list[dict]:
     return cases
 
 
-def run_arm(worker: Path, patched: bool, cases: list[dict], repeats: int) -> list[dict]:
-    """In this process: translate each case with `worker`'s translate(), its grounding patched in or
-    not; CPU ms and SAS digest."""
-    sys.path.insert(0, str(worker.parent))
-    translator_worker = importlib.import_module(worker.stem)
+def groundings(workers: dict[str, Path | None]) -> dict[str, object]:
+    """Per column, the `Effect.instantiate` to translate with: the translator's own (None), or the
+    one a translator_worker.py file patches in (each patch made over the translator's own)."""
+    from fast_downward.translate.pddl import effects
+
+    own = effects.Effect.instantiate
+    chosen = {}
+    for label, worker in workers.items():
+        if worker is not None:
+            sys.path.insert(0, str(worker.parent))
+            module = importlib.import_module(worker.stem)
+            sys.path.pop(0)
+            module._ground_quantified_effects()
+        chosen[label] = effects.Effect.instantiate
+        effects.Effect.instantiate = own
+    return chosen
+
+
+def run(workers: dict[str, Path | None], cases: list[dict], repeats: int) -> dict[str, list[dict]]:
+    """Translate every case with every column's grounding, in turn (A B C A B C ...: the machine's
+    speed drifts, and so each column meets the same drift); per column and case the best CPU ms
+    and the SAS file's digest."""
+    sys.path.insert(0, str(WORKER.parent))
+    import translator_worker
+
     sys.path.pop(0)
     import fast_downward.translate.main  # noqa: F401  (imports before timing)
+    from fast_downward.translate.pddl import effects
 
-    if patched:
-        translator_worker._ground_quantified_effects()
+    chosen = groundings(workers)
+    own = effects.Effect.instantiate
     gc.freeze()
-    rows = []
-    for case in cases:
-        sas = Path(case["problem"]).with_suffix(f".{worker.stem}.{int(patched)}.sas")
-        request = {"domain": case["domain"], "problem": case["problem"], "sas": str(sas), "options": []}
-        best = float("inf")
-        for attempt in range(repeats + 1):
-            gc.disable()
-            started = time.process_time()
-            reply = translator_worker.translate(request)
-            spent = time.process_time() - started
-            gc.enable()
-            gc.collect()
-            if reply["code"] != 0:
-                raise SystemExit(f"{case['problem']}: translator exit {reply['code']}: {reply['output']}")
-            if attempt:  # the first is untimed
-                best = min(best, spent)
-        digest = hashlib.sha256(sas.read_bytes()).hexdigest()
-        rows.append({**case, "cpu_ms": best * 1000, "sha256": digest, "operators": sas.read_text().count("begin_operator")})
-    return rows
+    best = {label: [float("inf")] * len(cases) for label in chosen}
+    digests: dict[str, list[str]] = {label: [""] * len(cases) for label in chosen}
+    operators = [0] * len(cases)
+    for attempt in range(repeats + 1):
+        for index, case in enumerate(cases):
+            for label, instantiate in chosen.items():
+                sas = Path(case["problem"]).with_suffix(f".{index}.sas")
+                request = {"domain": case["domain"], "problem": case["problem"], "sas": str(sas), "options": []}
+                effects.Effect.instantiate = instantiate
+                gc.disable()
+                started = time.process_time()
+                reply = translator_worker.translate(request)
+                spent = time.process_time() - started
+                gc.enable()
+                effects.Effect.instantiate = own
+                gc.collect()
+                if reply["code"] != 0:
+                    raise SystemExit(f"{case['problem']}: translator exit {reply['code']}: {reply['output']}")
+                if attempt:  # the first round is untimed
+                    best[label][index] = min(best[label][index], spent)
+                text = sas.read_text()
+                digests[label][index] = hashlib.sha256(text.encode()).hexdigest()
+                operators[index] = text.count("begin_operator")
+    return {label: [{**case, "cpu_ms": best[label][i] * 1000, "sha256": digests[label][i], "operators": operators[i]}
+                    for i, case in enumerate(cases)] for label in chosen}
 
 
 def markdown(rows: dict[str, list[dict]], command: str) -> str:
@@ -117,25 +144,10 @@ def main() -> None:
     parser.add_argument("--also", type=Path, action="append", default=[],
                         help="another translator_worker.py (e.g. an earlier revision's) for a column between")
     parser.add_argument("--out", type=Path, default=None, help="path prefix for the .md and .json")
-    parser.add_argument("--arm", type=Path, help=argparse.SUPPRESS)  # a child's one worker file
-    parser.add_argument("--patched", action="store_true", help=argparse.SUPPRESS)
-    parser.add_argument("--cases", type=Path, help=argparse.SUPPRESS)
     args = parser.parse_args()
-    if args.arm:
-        print(json.dumps(run_arm(args.arm, args.patched, json.loads(args.cases.read_text()), args.repeats)))
-        return
-    arms = {"as it comes": (WORKER, False), **{p.stem: (p.resolve(), True) for p in args.also},
-            "worker": (WORKER, True)}
+    workers = {"as it comes": None, **{p.stem: p.resolve() for p in args.also}, "worker": WORKER}
     with tempfile.TemporaryDirectory(prefix="hiprl-translation-") as work:
-        folder = Path(work)
-        cases_file = folder / "cases.json"
-        cases_file.write_text(json.dumps(problems(folder)))
-        rows = {}
-        for label, (worker, patched) in arms.items():  # one process each: the grounding is a global patch
-            child = subprocess.run([sys.executable, __file__, "--arm", str(worker), *(["--patched"] if patched else []),
-                                    "--cases", str(cases_file), "--repeats", str(args.repeats)],
-                                   check=True, capture_output=True, text=True)
-            rows[label] = json.loads(child.stdout.splitlines()[-1])
+        rows = run(workers, problems(Path(work)), args.repeats)
     for label, arm_rows in rows.items():
         for plain, other in zip(rows["as it comes"], arm_rows):
             if plain["sha256"] != other["sha256"]:
