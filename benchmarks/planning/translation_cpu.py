@@ -20,7 +20,7 @@ from __future__ import annotations
 import argparse
 import gc
 import hashlib
-import importlib
+import importlib.util
 import json
 import sys
 import tempfile
@@ -68,10 +68,10 @@ def groundings(workers: dict[str, Path | None]) -> dict[str, object]:
     own = effects.Effect.instantiate
     chosen = {}
     for label, worker in workers.items():
-        if worker is not None:
-            sys.path.insert(0, str(worker.parent))
-            module = importlib.import_module(worker.stem)
-            sys.path.pop(0)
+        if worker is not None:  # loaded by path: an earlier revision's file may share the module's name
+            spec = importlib.util.spec_from_file_location(f"grounding_{len(chosen)}", worker)
+            module = importlib.util.module_from_spec(spec)
+            spec.loader.exec_module(module)
             module._ground_quantified_effects()
         chosen[label] = effects.Effect.instantiate
         effects.Effect.instantiate = own

@@ -90,7 +90,7 @@ def translate_afresh(domain: str, problem: str, folder) -> str:
 def worker():
     worker = _TranslatorWorker(memory_limit_mb=None)
     yield worker
-    worker._process.kill()
+    worker.stop()
 
 
 def test_worker_translations_are_the_translators_own(worker, tmp_path):
