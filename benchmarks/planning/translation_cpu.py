@@ -11,7 +11,9 @@ with translator_worker.py's patched grounding, in one warm process (imports done
 round untimed), the columns in turn for each task. The figure is the process's CPU time
 (`time.process_time`), best of `--repeats` rounds: less moved by other load than wall time,
 but still moved by it (these machines are shared: their speed drifts over seconds), so run it
-on an idle machine and read the ratios. Every task's SAS file must be the same in every
+on an idle machine and read the ratios. The last column is the worker given the domain cut
+down to what the task's goal can need (`hiprl.planning.relevance`, as the planner now does;
+the analysis, uncached, timed with it). Every task's SAS file must be the same in every
 column, byte for byte: the script stops otherwise.
 """
 
@@ -33,6 +35,7 @@ SIZES = [(10, 7), (20, 14), (40, 28), (80, 56)]  # (receptacles, opening positio
 SEEDS = (0, 1, 2)
 GOALS = ("iqa_counting", "vsp")
 WORKER = Path(__file__).resolve().parents[2] / "hiprl" / "planning" / "backends" / "translator_worker.py"
+RELEVANT = "worker, relevant domain"
 
 
 def problems(folder: Path) -> list[dict]:
@@ -89,20 +92,30 @@ def run(workers: dict[str, Path | None], cases: list[dict], repeats: int) -> dic
     import fast_downward.translate.main  # noqa: F401  (imports before timing)
     from fast_downward.translate.pddl import effects
 
+    from hiprl.planning.relevance import _relevant_domain, relevant_domain
+
     chosen = groundings(workers)
+    columns = {**{label: (instantiate, False) for label, instantiate in chosen.items()},
+               RELEVANT: (chosen["worker"], True)}
     own = effects.Effect.instantiate
     gc.freeze()
-    best = {label: [float("inf")] * len(cases) for label in chosen}
-    digests: dict[str, list[str]] = {label: [""] * len(cases) for label in chosen}
+    best = {label: [float("inf")] * len(cases) for label in columns}
+    digests: dict[str, list[str]] = {label: [""] * len(cases) for label in columns}
     operators = [0] * len(cases)
     for attempt in range(repeats + 1):
         for index, case in enumerate(cases):
-            for label, instantiate in chosen.items():
+            for label, (instantiate, prune) in columns.items():
                 sas = Path(case["problem"]).with_suffix(f".{index}.sas")
                 request = {"domain": case["domain"], "problem": case["problem"], "sas": str(sas), "options": []}
                 effects.Effect.instantiate = instantiate
                 gc.disable()
                 started = time.process_time()
+                if prune:
+                    _relevant_domain.cache_clear()
+                    pruned = Path(case["problem"]).with_suffix(".relevant-domain.pddl")
+                    pruned.write_text(relevant_domain(Path(case["domain"]).read_text(),
+                                                      Path(case["problem"]).read_text()).text)
+                    request["domain"] = str(pruned)
                 reply = translator_worker.translate(request)
                 spent = time.process_time() - started
                 gc.enable()
@@ -116,43 +129,51 @@ def run(workers: dict[str, Path | None], cases: list[dict], repeats: int) -> dic
                 digests[label][index] = hashlib.sha256(text.encode()).hexdigest()
                 operators[index] = text.count("begin_operator")
     return {label: [{**case, "cpu_ms": best[label][i] * 1000, "sha256": digests[label][i], "operators": operators[i]}
-                    for i, case in enumerate(cases)] for label in chosen}
+                    for i, case in enumerate(cases)] for label in columns}
 
 
 def markdown(rows: dict[str, list[dict]], command: str) -> str:
     arms = list(rows)
+    goals = [goal for goal in GOALS if any(r["goal"] == goal for r in rows[arms[0]])]
     lines = [
         "# Translation CPU: Fast Downward's translator as it comes against the worker's grounding",
         "",
-        (f"`{command}` (CPU ms, median over {len(SEEDS)} seeds x {len(GOALS)} goals a size, each the best of "
+        (f"`{command}` (CPU ms, median over {len(SEEDS)} seeds a size and goal, each the best of "
          "its repeats; every SAS file byte-identical across the columns)"),
         "",
-        "| receptacles / positions | operators (median) | " + " | ".join(arms) + " | as it comes / worker |",
-        "|---|---|" + "---|" * len(arms) + "---|",
+        "| receptacles / positions | goal | operators (median) | " + " | ".join(arms) + f" | as it comes / {arms[-1]} |",
+        "|---|---|---|" + "---|" * len(arms) + "---|",
     ]
     for receptacles, positions in SIZES:
-        medians = [median(r["cpu_ms"] for r in rows[arm] if r["receptacles"] == receptacles) for arm in arms]
-        operators = median(r["operators"] for r in rows[arms[0]] if r["receptacles"] == receptacles)
-        lines.append(f"| {receptacles} / {positions} | {operators:.0f} | " + " | ".join(f"{m:.0f}" for m in medians)
-                     + f" | {medians[0] / medians[-1]:.2f} |")
+        for goal in goals:
+            chosen = {arm: [r for r in rows[arm] if r["receptacles"] == receptacles and r["goal"] == goal]
+                      for arm in arms}
+            medians = [median(r["cpu_ms"] for r in chosen[arm]) for arm in arms]
+            operators = median(r["operators"] for r in chosen[arms[0]])
+            lines.append(f"| {receptacles} / {positions} | {goal} | {operators:.0f} | "
+                         + " | ".join(f"{m:.0f}" for m in medians) + f" | {medians[0] / medians[-1]:.2f} |")
     return "\n".join(lines) + "\n"
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--goal", choices=GOALS, action="append", default=None,
+                        help="only these goals (default: every one)")
     parser.add_argument("--also", type=Path, action="append", default=[],
                         help="another translator_worker.py (e.g. an earlier revision's) for a column between")
     parser.add_argument("--out", type=Path, default=None, help="path prefix for the .md and .json")
     args = parser.parse_args()
     workers = {"as it comes": None, **{p.stem: p.resolve() for p in args.also}, "worker": WORKER}
     with tempfile.TemporaryDirectory(prefix="hiprl-translation-") as work:
-        rows = run(workers, problems(Path(work)), args.repeats)
+        cases = [case for case in problems(Path(work)) if case["goal"] in (args.goal or GOALS)]
+        rows = run(workers, cases, args.repeats)
     for label, arm_rows in rows.items():
         for plain, other in zip(rows["as it comes"], arm_rows):
             if plain["sha256"] != other["sha256"]:
                 raise SystemExit(f"{plain['problem']}: {label}'s SAS file differs from the translator's")
     command = " ".join(["python benchmarks/planning/translation_cpu.py", f"--repeats {args.repeats}",
+                        *(f"--goal {goal}" for goal in args.goal or ()),
                         *(f"--also {p}" for p in args.also)])
     text = markdown(rows, command)
     print(text)

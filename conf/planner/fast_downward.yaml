@@ -9,6 +9,8 @@
 # memory_limit_mb: address-space limit of each planner process.
 # reuse_translation: keep the translated task between replans, rewrite only its initial state.
 # reuse_plan: return the rest of the previous plan when the state is the one its first step leads to.
+# prune_irrelevant: give the translator only the actions and effects the goal can need (the same SAS
+#   task from less grounding; hiprl/planning/relevance.py).
 # translator: worker (one translator process kept between calls) or process (a fresh one per call).
 _target_: hiprl.planning.FastDownwardPlanner
 search: "let(hlm,eval_modify_costs(landmark_sum(lm_factory=lm_reasonable_orders_hps(lm_rhw()),pref=false),cost_type=one),let(hff,eval_modify_costs(ff(),cost_type=one),lazy_greedy([hff,hlm],preferred=[hff,hlm],cost_type=one,reopen_closed=false)))"
@@ -17,4 +19,5 @@ timeout: 10.0
 memory_limit_mb: 4096
 reuse_translation: true
 reuse_plan: true
+prune_irrelevant: true
 translator: worker

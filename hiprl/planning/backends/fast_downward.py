@@ -13,6 +13,10 @@ call that outlives `timeout` is a failure (status timeout), never "the best
 plan so far". Configurations that would let time choose the plan (Fast
 Downward's own `max_time`) are refused when the planner is made.
 
+The translator is given the domain cut down to what the problem's goal can need
+(`prune_irrelevant`, hiprl/planning/relevance.py): the same SAS task, grounded
+from fewer actions and effects.
+
 Between replans the translation is kept and only its initial state rewritten
 (`reuse_translation`), and the rest of the previous plan is returned when the
 state is the one its first step leads to (`reuse_plan`); see sas_reuse.py for
@@ -46,6 +50,7 @@ from hiprl.planning.backends.base import (
 )
 from hiprl.planning.backends.sas_reuse import ReusableTask, fluent_predicates, split_problem
 from hiprl.planning.improve import DEFAULT_MAX_CHECKS, improve_plan
+from hiprl.planning.relevance import RelevantDomain, relevant_domain
 from hiprl.planning.result import PlanResult, PlanStatus
 from hiprl.planning.sas import SasTask
 
@@ -95,6 +100,7 @@ class FastDownwardPlanner(Planner):
         improve_checks: int = DEFAULT_MAX_CHECKS,
         reuse_translation: bool = True,
         reuse_plan: bool = True,
+        prune_irrelevant: bool = True,
         translator: str = "worker",
         translate_options: tuple[str, ...] = (),
         binary: str | None = None,
@@ -111,6 +117,7 @@ class FastDownwardPlanner(Planner):
         self.improve_checks = improve_checks
         self.reuse_translation = reuse_translation
         self.reuse_plan = reuse_plan
+        self.prune_irrelevant = prune_irrelevant
         if translator not in ("worker", "process"):
             raise ValueError(f"translator must be 'worker' or 'process', got {translator!r}")
         self.translate_options = tuple(translate_options)
@@ -141,15 +148,18 @@ class FastDownwardPlanner(Planner):
         deadline = _Deadline(timeout)
         with tempfile.TemporaryDirectory(prefix="hiprl-fd-") as work:
             work_dir = Path(work)
+            relevant = relevant_domain(domain, problem) if self.prune_irrelevant else RelevantDomain(domain, frozenset())
             split = split_problem(problem, _fluent_predicates(domain)) if self.reuse_translation else None
             if split is None:
-                failure, _ = self._translate(domain, problem, work_dir, deadline)
+                failure, _ = self._translate(relevant.text, problem, work_dir, deadline)
                 return failure or self.search_sas(work_dir, deadline)
-            key, atoms = (domain, split[0]), split[1]
+            key = (domain, split[0])
+            # Facts of the predicates cut away may take any value: no action left reads them.
+            atoms = frozenset(atom for atom in split[1] if atom[:atom.find("(")] not in relevant.irrelevant_predicates)
             translation = self._translations.get(key)
             state = translation.task.state_for(atoms) if translation else None
             if state is None:
-                failure, irrelevant = self._translate(domain, problem, work_dir, deadline)
+                failure, irrelevant = self._translate(relevant.text, problem, work_dir, deadline)
                 if failure:
                     return failure
                 task = ReusableTask((work_dir / "output.sas").read_text(), atoms, irrelevant)
