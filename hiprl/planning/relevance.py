@@ -96,7 +96,8 @@ def _relevant_domain(domain_text: str, goal_text: str | None) -> RelevantDomain:
 
 def _goal_text(problem_text: str) -> str | None:
     """The goal formula of a problem, found without parsing its (long) initial state."""
-    match = _GOAL.search(problem_text)
+    match = next((found for found in _GOAL.finditer(problem_text)  # not one in a comment
+                  if ";" not in problem_text[problem_text.rfind("\n", 0, found.start()) + 1:found.start()]), None)
     if match is None:
         return None
     depth = 1

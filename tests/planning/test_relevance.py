@@ -100,3 +100,9 @@ def test_plans_of_the_pruned_domain_are_the_plans_of_the_whole(goal, bindings, d
     assert results[True].status is PlanStatus.SOLVED
     assert (results[True].actions, results[True].cost) == (results[False].actions, results[False].cost)
     assert validate(domain_text, problem, results[True].actions, tmp_path) == results[True].cost
+
+
+def test_a_goal_in_a_comment_is_not_the_goal():
+    domain = normalise_domain(DERIVED_DOMAIN)
+    problem = derived_problem().replace("(:goal", "; (:goal (painted p0))\n  (:goal")
+    assert relevant_domain(domain, problem).irrelevant_predicates == {"trodden", "painted"}
