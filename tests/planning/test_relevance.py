@@ -3,11 +3,14 @@ the plans stay plans of the whole domain."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pytest
 from conftest import validate
 from test_translator_worker import KITCHEN, TASKS, kitchen_problem, rooms_problem, translate_afresh
 
-from hiprl.planning import FastDownwardPlanner, PlanStatus
+from hiprl.planning import FastDownwardPlanner, PlanStatus, write_problem
+from hiprl.planning.examples import example_state
 from hiprl.planning.pddl import normalise_domain, normalise_problem
 from hiprl.planning.relevance import relevant_domain
 from hiprl.planning.sexpr import parse
@@ -106,3 +109,16 @@ def test_a_goal_in_a_comment_is_not_the_goal():
     domain = normalise_domain(DERIVED_DOMAIN)
     problem = derived_problem().replace("(:goal", "; (:goal (painted p0))\n  (:goal")
     assert relevant_domain(domain, problem).irrelevant_predicates == {"trodden", "painted"}
+
+
+@pytest.mark.parametrize("translator", ["worker", "process"])
+def test_a_fact_no_action_left_reads_does_not_cost_a_translation(translator, domain_text):
+    # An IQA goal needs no PutObject, and so no `full`: a receptacle found full asks the same task.
+    state = example_state(8, seed=3)
+    full = replace(state, receptacles=tuple(replace(r, full=i == 2) for i, r in enumerate(state.receptacles)))
+    planner = FastDownwardPlanner(translator=translator)
+    first = planner.solve(domain_text, write_problem(state, "iqa_counting", object_type="Mug"))
+    again = planner.solve(domain_text, write_problem(full, "iqa_counting", object_type="Mug"))
+    planner.close()
+    assert first.status is PlanStatus.SOLVED and first.actions
+    assert again.message == "the previous plan (same state)" and again.actions == first.actions
