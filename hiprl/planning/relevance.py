@@ -15,7 +15,9 @@ about 60% of the CPU time (a VSP task 85%) into the same SAS task, byte for byte
 (tests/planning/test_relevance.py, benchmarks/planning/translation_cpu.md).
 
 Domains this cannot reason about soundly (numeric conditions, which Fast Downward's
-translator does not take either) are left as they are.
+translator does not take either) are left as they are. The walk over actions' effects here
+also tells a domain's fluents from its static predicates (`changed_predicates`), which
+translation reuse keys on (backends/sas_reuse.py).
 """
 
 from __future__ import annotations
@@ -53,12 +55,14 @@ def _relevant_domain(domain_text: str, goal_text: str | None) -> RelevantDomain:
     if goal_text is None:
         return unchanged
     root = parse(domain_text, "<domain>")
-    actions = [block for block in root[2:] if isinstance(block, SList) and block.head() == ":action"]
     derived = [block for block in root[2:] if isinstance(block, SList) and block.head() == ":derived"]
+    # Each action's precondition and basic effects, walked once.
+    schemas = [(dict(_fields(action)).get(":precondition"), list(basic_effects(_effect_of(action))))
+               for action in domain_actions(root)]
     goal = parse(goal_text, "<goal>")
     conditions = [goal, *(block[2] for block in derived if len(block) > 2)]
-    conditions += [value for action in actions for key, value in _fields(action) if key == ":precondition"]
-    conditions += [condition for action in actions for condition, _ in _effects(_effect_of(action))]
+    conditions += [precondition for precondition, _ in schemas]
+    conditions += [condition for _, effects in schemas for condition, _ in effects]
     if any(_is_numeric(condition) for condition in conditions):
         return unchanged
 
@@ -69,19 +73,16 @@ def _relevant_domain(domain_text: str, goal_text: str | None) -> RelevantDomain:
         for block in derived:
             if block[1].head() in relevant and len(block) > 2:
                 relevant |= _predicates(block[2])
-        for action in actions:
-            effects = [(condition, literal) for condition, literal in _effects(_effect_of(action))
-                       if _literal_predicate(literal) in relevant]
-            if effects:
-                relevant |= _predicates(dict(_fields(action)).get(":precondition"))
-                for condition, _ in effects:
+        for precondition, effects in schemas:
+            needed = [condition for condition, literal in effects if effect_predicate(literal) in relevant]
+            if needed:
+                relevant |= _predicates(precondition)
+                for condition in needed:
                     relevant |= _predicates(condition)
         changed = len(relevant) != before
 
-    changed_predicates = {
-        _literal_predicate(literal) for action in actions for _, literal in _effects(_effect_of(action))
-    }
-    irrelevant = frozenset(changed_predicates - relevant - {None})
+    fluents = {effect_predicate(literal) for _, effects in schemas for _, literal in effects}
+    irrelevant = frozenset(fluents - relevant - {None})
     if not irrelevant:
         return unchanged
     kept: list[SExpr] = []
@@ -119,6 +120,11 @@ def _lines_from(text: str, start: int):
         start = end + 1
 
 
+def domain_actions(root: SList) -> list[SList]:
+    """The `(:action ...)` blocks of a parsed domain."""
+    return [block for block in root[2:] if isinstance(block, SList) and block.head() == ":action"]
+
+
 def _fields(action: SList) -> list[tuple[str, SExpr]]:
     items = action[2:]
     return [(key.text, value) for key, value in zip(items[::2], items[1::2]) if isinstance(key, Atom)]
@@ -128,30 +134,37 @@ def _effect_of(action: SList) -> SExpr | None:
     return dict(_fields(action)).get(":effect")
 
 
-def _effects(effect: SExpr | None, condition: SExpr | None = None):
-    """(condition or None, literal or numeric effect) for each basic effect, conditions of nested
-    `when`s joined."""
+def basic_effects(effect: SExpr | None, condition: SExpr | None = None):
+    """(condition or None, literal or numeric effect) for each basic effect of an action's
+    effect, the conditions of nested `when`s joined."""
     if not isinstance(effect, SList) or not effect:
         return
     head = effect.head()
     if head == "and":
         for part in effect[1:]:
-            yield from _effects(part, condition)
+            yield from basic_effects(part, condition)
     elif head == "forall" and len(effect) > 2:
-        yield from _effects(effect[2], condition)
+        yield from basic_effects(effect[2], condition)
     elif head == "when" and len(effect) > 2:
         joined = effect[1] if condition is None else SList([Atom("and", 0), condition, effect[1]])
-        yield from _effects(effect[2], joined)
+        yield from basic_effects(effect[2], joined)
     else:
         yield condition, effect
 
 
-def _literal_predicate(literal: SList) -> str | None:
+def effect_predicate(literal: SList) -> str | None:
     """The predicate a basic effect changes; None for a numeric effect."""
     if literal.head() == "not" and len(literal) > 1 and isinstance(literal[1], SList):
         literal = literal[1]
     head = literal.head()
     return None if head in _NUMERIC_EFFECTS else head
+
+
+@functools.lru_cache(maxsize=8)
+def changed_predicates(domain_text: str) -> frozenset[str]:
+    """The predicates some action's effect changes (the fluents); all others are static."""
+    return frozenset(effect_predicate(literal) for action in domain_actions(parse(domain_text, "<domain>"))
+                     for _, literal in basic_effects(_effect_of(action))) - {None}
 
 
 def _predicates(expr: SExpr | None) -> set[str]:
@@ -188,9 +201,7 @@ def _pruned_action(action: SList, relevant: set[str]) -> SList | None:
     fields = _fields(action)
     effect = dict(fields).get(":effect")
     pruned = _pruned_effect(effect, relevant)
-    if pruned is None or not any(
-        _literal_predicate(literal) is not None for _, literal in _effects(pruned)
-    ):
+    if pruned is None or not any(effect_predicate(literal) is not None for _, literal in basic_effects(pruned)):
         return None
     rebuilt = SList(action[:2], line=action.line)
     for key, value in fields:
@@ -208,5 +219,5 @@ def _pruned_effect(effect: SExpr | None, relevant: set[str]) -> SExpr | None:
     if head in ("forall", "when") and len(effect) > 2:
         inner = _pruned_effect(effect[2], relevant)
         return SList([effect[0], effect[1], inner]) if inner is not None else None
-    predicate = _literal_predicate(effect)
+    predicate = effect_predicate(effect)
     return effect if predicate is None or predicate in relevant else None

@@ -36,7 +36,6 @@ import time
 import weakref
 from collections import OrderedDict
 from dataclasses import dataclass
-from functools import lru_cache
 from pathlib import Path
 
 from hiprl.planning.backends.base import (
@@ -48,9 +47,9 @@ from hiprl.planning.backends.base import (
     run_process,
     start_process,
 )
-from hiprl.planning.backends.sas_reuse import ReusableTask, fluent_predicates, split_problem
+from hiprl.planning.backends.sas_reuse import ReusableTask, split_problem
 from hiprl.planning.improve import DEFAULT_MAX_CHECKS, improve_plan
-from hiprl.planning.relevance import RelevantDomain, relevant_domain
+from hiprl.planning.relevance import RelevantDomain, changed_predicates, relevant_domain
 from hiprl.planning.result import PlanResult, PlanStatus
 from hiprl.planning.sas import SasTask
 
@@ -149,7 +148,7 @@ class FastDownwardPlanner(Planner):
         with tempfile.TemporaryDirectory(prefix="hiprl-fd-") as work:
             work_dir = Path(work)
             relevant = relevant_domain(domain, problem) if self.prune_irrelevant else RelevantDomain(domain, frozenset())
-            split = split_problem(problem, _fluent_predicates(domain)) if self.reuse_translation else None
+            split = split_problem(problem, changed_predicates(domain)) if self.reuse_translation else None
             if split is None:
                 failure, _ = self._translate(relevant.text, problem, work_dir, deadline)
                 return failure or self.search_sas(work_dir, deadline)
@@ -378,11 +377,6 @@ class _Deadline:
 
     def left(self) -> float:
         return max(self._end - time.perf_counter(), 0.0)
-
-
-@lru_cache(maxsize=8)
-def _fluent_predicates(domain: str) -> frozenset[str]:
-    return fluent_predicates(domain)
 
 
 def _failure(stage: str, outcome: ProcessOutcome, timeout: float) -> PlanResult | None:

@@ -35,50 +35,6 @@ from __future__ import annotations
 
 from hiprl.planning.goal_check import INIT_FACT
 from hiprl.planning.sas import SasTask, successor
-from hiprl.planning.sexpr import SList, parse
-
-_NOT_PREDICATES = frozenset(
-    {
-        "and",
-        "not",
-        "forall",
-        "exists",
-        "when",
-        "or",
-        "imply",
-        "increase",
-        "decrease",
-        "assign",
-        "scale-up",
-        "scale-down",
-    }
-)
-
-
-def fluent_predicates(domain_text: str) -> frozenset[str]:
-    """Predicates some action's effect changes; all others are static."""
-    found: set[str] = set()
-
-    def walk(expr):
-        if isinstance(expr, SList) and expr:
-            head = expr.head()
-            if head in ("increase", "decrease", "assign", "scale-up", "scale-down"):
-                return
-            if head == "forall" or head == "when":
-                walk(expr[2])
-            elif head in _NOT_PREDICATES:
-                for item in expr[1:]:
-                    walk(item)
-            elif head is not None:
-                found.add(head)
-
-    for block in parse(domain_text, "<domain>")[2:]:
-        if isinstance(block, SList) and block.head() == ":action":
-            items = block[2:]
-            for key, value in zip(items[::2], items[1::2]):
-                if key.text == ":effect":
-                    walk(value)
-    return frozenset(found)
 
 
 def split_problem(problem_text: str, fluent: frozenset[str]) -> tuple[str, frozenset[str]] | None:
