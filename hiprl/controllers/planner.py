@@ -54,6 +54,7 @@ from hiprl.knowledge import (
     KnowledgeView,
     KnownObject,
     KnownReceptacle,
+    SpaceView,
 )
 from hiprl.ontology import DOORWAY, IQUAD, Vocabulary, can_contain
 from hiprl.planning import (
@@ -145,9 +146,28 @@ def _clear_of_obstacles(cells: np.ndarray) -> np.ndarray:
     return (cells == FREE) & ~near
 
 
+@dataclass(frozen=True)
+class MapCells:
+    """What choosing a pose on the map reads of one map: every cell's centre, the free cells,
+    and the free cells clear of obstacles all round. A planning state places all its
+    receptacles on the same map, so it computes these once for all of them."""
+
+    xs: np.ndarray
+    zs: np.ndarray
+    free: np.ndarray
+    clear: np.ndarray
+
+    @classmethod
+    def of(cls, space: SpaceView) -> MapCells:
+        cells = space.cells
+        xs, zs = space.frame.cell_centres()
+        return cls(xs=xs, zs=zs, free=cells == FREE, clear=_clear_of_obstacles(cells))
+
+
 def interaction_pose_near(view: KnowledgeView, receptacle: KnownReceptacle,
                           reachable: np.ndarray | None = None,
-                          excluded: Iterable[tuple[int, int]] = ()) -> AgentPose | None:
+                          excluded: Iterable[tuple[int, int]] = (),
+                          map_cells: MapCells | None = None) -> AgentPose | None:
     """A pose on a free cell within reach of a receptacle's box, facing it, for
     receptacles the detector gave no interaction pose (no layout id); None where the map
     has no cell for it.
@@ -159,10 +179,12 @@ def interaction_pose_near(view: KnowledgeView, receptacle: KnownReceptacle,
     the plan. Among those, cells from which a heading of the grid has the box's centre in the
     frame come first: the nearest cell often sees it 40 degrees off every heading, outside
     the image, where acting by image point finds nothing to act on. Cells of `excluded`
-    (where acting on this receptacle already failed) are never chosen."""
+    (where acting on this receptacle already failed) are never chosen. `map_cells`: the
+    view's map as MapCells.of gives it, when the caller has it already."""
     space = view.space
     box = receptacle.record.box
-    xs, zs = space.frame.cell_centres()
+    map_cells = map_cells if map_cells is not None else MapCells.of(space)
+    xs, zs = map_cells.xs, map_cells.zs
     cx, cy, cz = box.centre
     gap = np.hypot(np.maximum(np.maximum(box.min[0] - xs, xs - box.max[0]), 0),
                    np.maximum(np.maximum(box.min[2] - zs, zs - box.max[2]), 0))
@@ -170,7 +192,7 @@ def interaction_pose_near(view: KnowledgeView, receptacle: KnownReceptacle,
     for cell in excluded:
         if space.frame.contains(cell):
             within_reach[space.frame.index(cell)] = False
-    clear, free = _clear_of_obstacles(space.cells), space.cells == FREE
+    clear, free = map_cells.clear, map_cells.free
     walkable = reachable if reachable is not None else np.ones_like(free)
     bearing = np.degrees(np.arctan2(cx - xs, cz - zs))
     in_view = np.abs((bearing + 45) % 90 - 45) <= FIELD_OF_VIEW / 2 - VIEW_MARGIN_DEGREES
@@ -328,10 +350,11 @@ class PlannerController:
         relevant_receptacle, relevant_object = self._relevant(searched)
         elsewhere = self._subjects_elsewhere()
         reachable = self.navigator.reachable_from(here)
+        map_cells = MapCells.of(self.view.space)
         for known in self.view.receptacles():
             if known.status.unreachable or not relevant_receptacle(known) or known.record_id in elsewhere:
                 continue
-            pose = self._receptacle_pose(known, here, reachable)
+            pose = self._receptacle_pose(known, here, reachable, map_cells)
             if pose is None or not self.navigator.frame.contains(pose.cell):
                 continue
             poses.setdefault(_pose_key(pose), pose)
@@ -370,10 +393,11 @@ class PlannerController:
                               held=held.record_id if held is not None else None)
         return state, {names[k]: poses[k] for k in names}, receptacles_at
 
-    def _receptacle_pose(self, known: KnownReceptacle, here: AgentPose, reachable: np.ndarray) -> AgentPose | None:
+    def _receptacle_pose(self, known: KnownReceptacle, here: AgentPose, reachable: np.ndarray,
+                         map_cells: MapCells) -> AgentPose | None:
         """Where the agent stands to act on a receptacle: where it opened it, else the layout's
-        pose (GT perception), else one chosen on the map among the `reachable` cells where it
-        can; None where there is none."""
+        pose (GT perception), else one chosen on the map (`map_cells`) among the `reachable`
+        cells where it can; None where there is none."""
         opened_from = self._opened_at.get(known.record_id)
         if opened_from is not None:
             # A door this agent opened by image point is closed from where it was opened: its
@@ -384,7 +408,7 @@ class PlannerController:
             return known.record.interaction_pose
         if known.receptacle_class == DOORWAY:
             return doorway_pose(self.view, known, here)
-        return interaction_pose_near(self.view, known, reachable, self._failed_cells.get(known.record_id, ()))
+        return interaction_pose_near(self.view, known, reachable, self._failed_cells.get(known.record_id, ()), map_cells)
 
     def _plan(self):
         goal = self.view.goal

@@ -9,7 +9,7 @@ import numpy as np
 from fake_kitchen import FakeKitchen
 
 from hiprl.controllers import NavigationConfig, PlannerOnlyAgent
-from hiprl.controllers.planner import MAP_POSE_ATTEMPTS, interaction_pose_near
+from hiprl.controllers.planner import MAP_POSE_ATTEMPTS, MapCells, interaction_pose_near
 from hiprl.knowledge import FREE, OCCUPIED, Box3D, GridFrame, KnowledgeState
 from hiprl.perception import GroundTruthDetector
 from hiprl.planning import CloseObject, FastDownwardPlanner, OpenObject, PickupObject
@@ -104,6 +104,24 @@ def test_an_interaction_pose_on_the_map_keeps_clear_of_mapped_obstacles():
     cells[:, :7] = OCCUPIED
     view, record_id = _knowledge_with(cells, frame, box)
     assert frame.index(interaction_pose_near(view, view.receptacle(record_id)).cell)[1] == 7
+
+
+def test_a_planning_states_map_cells_place_each_receptacle_as_its_own_map_reading_does():
+    # planning_state reads the map once (MapCells) for all its receptacles: the same poses.
+    frame = GridFrame(origin=(0, 0), shape=(10, 10))
+    cells = np.full(frame.shape, FREE, dtype=np.int8)
+    cells[:, 8:] = OCCUPIED
+    cells[0, :] = OCCUPIED
+    knowledge = KnowledgeState(frame)
+    knowledge.claim_space().set_cells(cells)
+    detections = knowledge.claim_detections()
+    boxes = [Box3D((1.0, 0.0, 2.0), (1.5, 0.9, 2.25)), Box3D((0.0, 0.0, 1.0), (0.25, 0.9, 1.5))]
+    ids = [detections.add_receptacle("Cabinet", box, 1.0, None, True, None) for box in boxes]
+    view = knowledge.view
+    map_cells = MapCells.of(view.space)
+    for record_id in ids:
+        pose = interaction_pose_near(view, view.receptacle(record_id), map_cells=map_cells)
+        assert pose is not None and pose == interaction_pose_near(view, view.receptacle(record_id))
 
 
 def test_an_interaction_pose_on_the_map_is_one_the_agent_can_walk_to():
