@@ -33,10 +33,9 @@ import time
 from pathlib import Path
 from statistics import median
 
-import hiprl.planning.backends.base as base
-import hiprl.planning.backends.fast_downward as fast_downward
 import hiprl.planning
 from hiprl.planning import DOMAIN_PATH, build_problem, load_domain, solve
+from hiprl.planning.backends import base, fast_downward
 from hiprl.planning.examples import example_state
 
 SIZES = [(10, 7), (20, 14), (40, 28), (80, 56)]  # (receptacles, opening positions)
@@ -113,9 +112,9 @@ def main() -> None:
                 stages["rest"] = 1000 * result.seconds - sum(v for k, v in stages.items() if k != "downward own")
                 calls.append((result, stages))
             result, stages = min(calls, key=lambda call: call[0].seconds)
-            rows.append(dict(receptacles=receptacles, positions=positions, seed=seed, status=result.status.value,
-                             cost=result.cost, total_ms=1000 * result.seconds, stages_ms=stages,
-                             all_totals_ms=[round(1000 * call[0].seconds, 1) for call in calls]))
+            rows.append({"receptacles": receptacles, "positions": positions, "seed": seed,
+                         "status": result.status.value, "cost": result.cost, "total_ms": 1000 * result.seconds,
+                         "stages_ms": stages, "all_totals_ms": [round(1000 * call[0].seconds, 1) for call in calls]})
             print(f"{receptacles}/{positions} seed {seed}: {1000 * result.seconds:.0f} ms", flush=True)
 
     lines = [
