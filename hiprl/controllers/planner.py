@@ -35,6 +35,7 @@ message).
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
@@ -350,7 +351,8 @@ class PlannerController:
         relevant_receptacle, relevant_object = self._relevant(searched)
         elsewhere = self._subjects_elsewhere()
         reachable = self.navigator.reachable_from(here)
-        map_cells = MapCells.of(self.view.space)
+        # Read once for all receptacles placed on the map, and only if one is (GT poses need none).
+        map_cells = functools.cache(lambda: MapCells.of(self.view.space))
         for known in self.view.receptacles():
             if known.status.unreachable or not relevant_receptacle(known) or known.record_id in elsewhere:
                 continue
@@ -394,9 +396,9 @@ class PlannerController:
         return state, {names[k]: poses[k] for k in names}, receptacles_at
 
     def _receptacle_pose(self, known: KnownReceptacle, here: AgentPose, reachable: np.ndarray,
-                         map_cells: MapCells) -> AgentPose | None:
+                         map_cells: Callable[[], MapCells]) -> AgentPose | None:
         """Where the agent stands to act on a receptacle: where it opened it, else the layout's
-        pose (GT perception), else one chosen on the map (`map_cells`) among the `reachable`
+        pose (GT perception), else one chosen on the map (`map_cells()`) among the `reachable`
         cells where it can; None where there is none."""
         opened_from = self._opened_at.get(known.record_id)
         if opened_from is not None:
@@ -408,7 +410,8 @@ class PlannerController:
             return known.record.interaction_pose
         if known.receptacle_class == DOORWAY:
             return doorway_pose(self.view, known, here)
-        return interaction_pose_near(self.view, known, reachable, self._failed_cells.get(known.record_id, ()), map_cells)
+        return interaction_pose_near(self.view, known, reachable, self._failed_cells.get(known.record_id, ()),
+                                      map_cells())
 
     def _plan(self):
         goal = self.view.goal
